@@ -63,7 +63,7 @@ SurfaceSummary summarize_surface(const NamedSurface& ns) {
     if (m.is_boundary(EdgeId(i))) ++s.boundary_edges;
   const ParameterizationResult& pr = ts.parameterization_result();
   if (pr.ok) {
-    s.domain = pr.param.bounds;
+    if (pr.param.domain.s0 <= pr.param.domain.s1) s.domain = pr.param.domain;
     try {
       s.analysis_suitable = check_analysis_suitable(ts).suitable;
     } catch (const Error&) {

@@ -2,7 +2,7 @@ loftsman_layer(core SOURCES core/errors.cpp DEPS Eigen3::Eigen Threads::Threads)
 loftsman_layer(tmesh SOURCES tmesh/tmesh.cpp DEPS loftsman_core)
 loftsman_layer(basis SOURCES basis/bspline.cpp basis/bernstein.cpp DEPS loftsman_core)
 loftsman_layer(knots
-  SOURCES knots/knot_data.cpp knots/parameterization.cpp knots/rule1.cpp knots/tspline.cpp
+  SOURCES knots/knot_data.cpp knots/face_frames.cpp knots/parameterization.cpp knots/rule1.cpp knots/tspline.cpp
           knots/validate.cpp knots/builders.cpp knots/analysis_suitable.cpp
   DEPS loftsman_tmesh loftsman_basis)
 loftsman_layer(extract SOURCES extract/bezier_mesh.cpp extract/nurbs.cpp DEPS loftsman_knots)

@@ -133,6 +133,7 @@ void expect_consistent(const Mesh& m) {
   const TMesh& mesh = m.ts.mesh();
   const KnotData& kd = m.ts.knots();
   const Parameterization& p = m.ts.parameterization();
+  const FaceFrames& fr = m.ts.face_frames();
   const auto& all = m.ts.local_knots();
   ASSERT_EQ(all.size(), mesh.n_vertices());
   const std::vector<LocalKnots> direct = compute_local_knots(mesh, kd, p);
@@ -143,10 +144,10 @@ void expect_consistent(const Mesh& m) {
     EXPECT_TRUE(std::is_sorted(lk.t.begin(), lk.t.end())) << "vertex " << i << " t " << str(lk.t);
     EXPECT_EQ(lk.s[2], p.param(v).s);
     EXPECT_EQ(lk.t[2], p.param(v).t);
-    const auto ps = cast_ray(mesh, kd, p, v, Dir::kPlusS),
-               ms = cast_ray(mesh, kd, p, v, Dir::kMinusS);
-    const auto pt = cast_ray(mesh, kd, p, v, Dir::kPlusT),
-               mt = cast_ray(mesh, kd, p, v, Dir::kMinusT);
+    const auto ps = cast_ray(mesh, kd, fr, p, v, Dir::kPlusS),
+               ms = cast_ray(mesh, kd, fr, p, v, Dir::kMinusS);
+    const auto pt = cast_ray(mesh, kd, fr, p, v, Dir::kPlusT),
+               mt = cast_ray(mesh, kd, fr, p, v, Dir::kMinusT);
     EXPECT_EQ(lk.s, (K5{ms[1], ms[0], lk.s[2], ps[0], ps[1]})) << "vertex " << i;
     EXPECT_EQ(lk.t, (K5{mt[1], mt[0], lk.t[2], pt[0], pt[1]})) << "vertex " << i;
     EXPECT_EQ(direct[i], lk);
@@ -504,14 +505,15 @@ TEST(Rule1OneTJunction, CastRayDirectly) {
   const TMesh& mesh = m.ts.mesh();
   const KnotData& kd = m.ts.knots();
   const Parameterization& p = m.ts.parameterization();
+  const FaceFrames& fr = m.ts.face_frames();
   using A2 = std::array<double, 2>;
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(2, 1), Dir::kPlusT), (A2{3, 5}));
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(2, 1), Dir::kMinusT), (A2{0, -1.5}));
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(2, 2), Dir::kPlusT), (A2{5, 5.25}));
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(1, 3), Dir::kPlusS), (A2{4, 6}));
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(1, 3), Dir::kMinusS), (A2{0, -0.5}));
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(4, 3), Dir::kPlusS), (A2{6.75, 7.75}));
-  EXPECT_EQ(cast_ray(mesh, kd, p, m.v(4, 3), Dir::kPlusT), (A2{5.25, 7.25}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(2, 1), Dir::kPlusT), (A2{3, 5}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(2, 1), Dir::kMinusT), (A2{0, -1.5}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(2, 2), Dir::kPlusT), (A2{5, 5.25}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(1, 3), Dir::kPlusS), (A2{4, 6}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(1, 3), Dir::kMinusS), (A2{0, -0.5}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(4, 3), Dir::kPlusS), (A2{6.75, 7.75}));
+  EXPECT_EQ(cast_ray(mesh, kd, fr, p, m.v(4, 3), Dir::kPlusT), (A2{5.25, 7.25}));
 }
 
 TEST(Rule1OneTJunction, TransposedMeshHasTransposedKnots) {

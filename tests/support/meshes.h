@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <random>
 
 #include "loftsman/knots/builders.h"
 
@@ -36,6 +37,18 @@ inline IndexLines partial_line_mesh() {
   l.s_lines.push_back({4, 2, 4});
   for (int j = 0; j < 7; ++j) l.t_lines.push_back({j, 0, 7});
   return l;
+}
+
+/// The T-spline an index-line mesh draws, with its points lifted onto a wavy sheet, jittered, and
+/// random weights: a rational surface with nothing special about it.
+inline TSpline shaped(const IndexLines& lines, unsigned seed) {
+  FaceList fl = face_list_from_index_lines(lines);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-0.2, 0.2), w(0.6, 1.6);
+  for (auto& p : fl.points)
+    p = {p.x + d(rng), p.y + d(rng), std::sin(p.x) * std::cos(p.y) + d(rng)};
+  for (std::size_t i = 0; i < fl.points.size(); ++i) fl.weights.push_back(w(rng));
+  return tspline_from_face_list(fl);
 }
 
 /// The scale that absolute test tolerances are relative to: the largest control-point coordinate,

@@ -16,18 +16,6 @@
 
 namespace loftsman::testing {
 
-/// The T-spline an index-line mesh draws, with its points lifted onto a wavy sheet, jittered, and
-/// random weights: a rational surface with nothing special about it.
-inline TSpline shaped(const IndexLines& lines, unsigned seed) {
-  FaceList fl = face_list_from_index_lines(lines);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> d(-0.2, 0.2), w(0.6, 1.6);
-  for (auto& p : fl.points)
-    p = {p.x + d(rng), p.y + d(rng), std::sin(p.x) * std::cos(p.y) + d(rng)};
-  for (std::size_t i = 0; i < fl.points.size(); ++i) fl.weights.push_back(w(rng));
-  return tspline_from_face_list(fl);
-}
-
 struct Deviation {
   double max = 0;   ///< largest distance between the two surfaces at the samples
   int samples = 0;  ///< samples inside the domain of the first

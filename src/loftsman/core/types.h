@@ -75,6 +75,13 @@ struct Param {
   constexpr bool operator==(const Param&) const = default;
 };
 
+/// A position in the local frame of one face (knots/face_frames.h): u along the face's side 0,
+/// v along its side 1, origin at its corner 0. Not comparable with another face's FaceUV.
+struct FaceUV {
+  double u = 0, v = 0;
+  constexpr bool operator==(const FaceUV&) const = default;
+};
+
 /// An axis-aligned rectangle in parameter space.
 struct ParamBox {
   double s0 = 0, s1 = 0, t0 = 0, t1 = 0;

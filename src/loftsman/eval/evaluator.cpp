@@ -41,16 +41,9 @@ DirectEvaluator::DirectEvaluator(const TSpline& ts) : ts_(&ts) {
   hpoints_.resize(m.n_vertices());
   for (std::size_t i = 0; i < m.n_vertices(); ++i) hpoints_[i] = ts.hpoint(VertexId(i));
 
-  bool first = true;
-  for (std::size_t f = 0; f < par.face_box.size(); ++f) {
-    const ParamBox& b = par.face_box[f];
-    if (!par.face_in_domain[f]) continue;
-    face_boxes_.push_back(b);
-    if (first) bounds_ = b;
-    bounds_ = {std::min(bounds_.s0, b.s0), std::max(bounds_.s1, b.s1), std::min(bounds_.t0, b.t0),
-               std::max(bounds_.t1, b.t1)};
-    first = false;
-  }
+  for (std::size_t f = 0; f < par.face_box.size(); ++f)
+    if (par.face_in_domain[f]) face_boxes_.push_back(par.face_box[f]);
+  bounds_ = par.domain;
   if (face_boxes_.empty()) throw InvalidModel("the surface has no face of positive area in parameter space");
 
   // Bucket grids over the domain: about one face per cell.

@@ -100,19 +100,16 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
 
   // Cells inside faces of positive area.
   std::vector<char> inside(static_cast<std::size_t>(ci) * cj, 0);
-  bool first = true;
+  bounds_ = par.domain;
   for (std::size_t f = 0; f < par.face_box.size(); ++f) {
     const ParamBox& b = par.face_box[f];
     if (!par.face_in_domain[f]) continue;
-    bounds_ = first ? b : ParamBox{std::min(bounds_.s0, b.s0), std::max(bounds_.s1, b.s1),
-                                   std::min(bounds_.t0, b.t0), std::max(bounds_.t1, b.t1)};
-    first = false;
     const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
     const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
     for (int j = j0; j < j1; ++j)
       for (int i = i0; i < i1; ++i) inside[cell(i, j)] = 1;
   }
-  if (first) throw InvalidModel("the surface has no face of positive area in parameter space");
+  if (bounds_.s0 > bounds_.s1) throw InvalidModel("the surface has no face of positive area in parameter space");
 
   // Knot lines: vmark[i + ns * j] covers line s_i across cell row j; hmark[i + ci * j] covers line
   // t_j across cell column i.

@@ -16,8 +16,8 @@ std::vector<TJunctionExtension> t_junction_extensions(const TSpline& ts) {
     for (int d = 0; d < 4; ++d) {
       if (present & (1u << d)) continue;
       const Dir missing = static_cast<Dir>(d);
-      const auto face = cast_ray(m, ts.knots(), p, v, missing);
-      const auto edge = cast_ray(m, ts.knots(), p, v, rotate(missing, 2));
+      const auto face = cast_ray(m, ts.knots(), ts.face_frames(), p, v, missing);
+      const auto edge = cast_ray(m, ts.knots(), ts.face_frames(), p, v, rotate(missing, 2));
       const double a = p.along(v, missing);
       const double far = face[1], back = edge[0];
       out.push_back({v, is_s_dir(missing), p.across(v, missing), std::min({a, far, back}), std::max({a, far, back})});

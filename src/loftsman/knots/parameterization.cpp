@@ -172,6 +172,15 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
 
   p.vertex_param.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) p.vertex_param[i] = {s[i], t[i]};
+  p.s_tolerance = tol::kKnotRelative * range(s);
+  p.t_tolerance = tol::kKnotRelative * range(t);
+  auto lines = [](std::vector<double> x) {
+    std::sort(x.begin(), x.end());
+    x.erase(std::unique(x.begin(), x.end()), x.end());
+    return x;
+  };
+  p.s_lines = lines(s);
+  p.t_lines = lines(t);
   p.bounds = {*std::min_element(s.begin(), s.end()), *std::max_element(s.begin(), s.end()),
               *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end())};
   p.face_box.resize(nf);
@@ -195,9 +204,27 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
       if (mesh.is_boundary(TMesh::opposite(h)) && (knots.phantom(e)[0] != 0 || knots.phantom(e)[1] != 0)) in = false;
     });
     p.face_in_domain[f] = in ? 1 : 0;
+    if (!in) continue;
+    p.domain = p.domain.s0 > p.domain.s1
+                   ? b
+                   : ParamBox{std::min(p.domain.s0, b.s0), std::max(p.domain.s1, b.s1),
+                              std::min(p.domain.t0, b.t0), std::max(p.domain.t1, b.t1)};
   }
   r.ok = true;
   return r;
+}
+
+double Parameterization::snap(double x, Dir d) const {
+  const std::vector<double>& v = is_s_dir(d) ? s_lines : t_lines;
+  const double tol = is_s_dir(d) ? s_tolerance : t_tolerance;
+  auto it = std::lower_bound(v.begin(), v.end(), x);
+  double best = x, dist = tol;
+  if (it != v.end() && std::abs(*it - x) <= dist) {
+    best = *it;
+    dist = std::abs(*it - x);
+  }
+  if (it != v.begin() && std::abs(*(it - 1) - x) <= dist) best = *(it - 1);
+  return best;
 }
 
 const char* to_string(DomainSide side) {

@@ -41,6 +41,15 @@ struct Parameterization {
   /// NURBS, which the T-spline then reproduces exactly on the NURBS's own domain.
   std::vector<char> face_in_domain;
   ParamBox bounds;                  ///< of all vertices
+  /// The surface's parameter domain: the rectangle spanned by the faces in the domain
+  /// (face_in_domain). For a NURBS this is the standard [u_3, u_(n+1)] x [v_3, v_(m+1)] that the
+  /// exact conversion and CAD readers use; evaluation, `info` and export all mean this one.
+  /// Empty (s0 > s1) when no face is in the domain.
+  ParamBox domain{1, 0, 1, 0};
+  /// The distinct s and t values of the vertices, sorted: the chart's knot lines.
+  std::vector<double> s_lines, t_lines;
+  /// Knot values closer than this to a line are that line (the snapping tolerance).
+  double s_tolerance = 0, t_tolerance = 0;
 
   Dir dir(HalfedgeId h) const { return halfedge_dir[h.idx()]; }
   Param param(VertexId v) const { return vertex_param[v.idx()]; }
@@ -48,6 +57,9 @@ struct Parameterization {
   double along(VertexId v, Dir d) const { return is_s_dir(d) ? param(v).s : param(v).t; }
   /// The coordinate of v across the axis of d.
   double across(VertexId v, Dir d) const { return is_s_dir(d) ? param(v).t : param(v).s; }
+  /// x replaced by the knot line of the axis of d that it agrees with to the tolerance, if any:
+  /// knot values found along different paths of the mesh then compare equal exactly.
+  double snap(double x, Dir d) const;
 };
 
 struct ParameterizationResult {

@@ -1,60 +1,219 @@
 #include "loftsman/knots/rule1.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/core/tolerances.h"
 
 namespace loftsman {
 namespace {
 
-class RayCaster {
- public:
-  RayCaster(const TMesh& m, const KnotData& k, const Parameterization& p) : m_(m), k_(k), p_(p) {}
+constexpr int sign_of_local(LocalDir d) {
+  return d < 2 ? 1 : -1;
+}
 
-  std::array<double, 2> cast(VertexId v, Dir d) {
-    d_ = d;
-    sign_ = sign_of(d);
-    across_ = p_.across(v, d);
+// The outgoing halfedges of a vertex counter-clockwise with their angle from the first, in
+// quarter turns: a face where the vertex is a corner spans 1, one where it lies on a side 2. On
+// the boundary the fan runs from the first edge after the outside round to the outgoing boundary
+// halfedge, so its angles are not taken modulo anything.
+class Fan {
+ public:
+  void build(const TMesh& m, VertexId v) {
+    h_.clear();
+    angle_.clear();
+    const HalfedgeId h0 = m.halfedge(v);
+    boundary_ = m.is_boundary(h0);
+    const HalfedgeId start = boundary_ ? m.ccw_rotated(h0) : h0;
+    int a = 0;
+    HalfedgeId h = start;
+    std::size_t guard = 0;
+    do {
+      h_.push_back(h);
+      angle_.push_back(a);
+      if (m.is_boundary(h)) break;  // the outgoing boundary halfedge closes a boundary fan
+      a += m.starts_at_corner(h) ? 1 : 2;
+      h = m.ccw_rotated(h);
+    } while (h != start && ++guard <= m.n_halfedges());
+    total_ = a;  // interior: the full turn; boundary: the angle of the last halfedge
+  }
+
+  // As TMesh::is_star: other than four quarter turns inside, more than three on the boundary.
+  bool is_star() const { return boundary_ ? total_ > 3 : total_ != 4; }
+
+  int angle_of(HalfedgeId h) const {
+    for (std::size_t i = 0; i < h_.size(); ++i)
+      if (h_[i] == h) return angle_[i];
+    return -1;
+  }
+
+  // Where direction `a` quarter turns counter-clockwise from the reference halfedge r points.
+  struct Target {
+    enum Kind { kEdge, kFace, kLeave, kStar } kind;
+    HalfedgeId h;  // kEdge: the halfedge straight on; kFace: the one whose face the ray enters
+    EdgeId e;      // kLeave: the boundary edge the ray leaves through (invalid: none, clamped)
+  };
+  Target toward(const TMesh& m, HalfedgeId r, int a) const {
+    if (is_star()) return {Target::kStar, {}, {}};
+    const int ar = angle_of(r);
+    int goal;
+    if (!boundary_) {
+      goal = (ar + a) % 4;
+    } else {
+      // At most one of the two ways round stays inside a fan of at most three quarter turns.
+      const int ccw = ar + a, cw = ar + a - 4;
+      const bool in_ccw = ccw <= total_, in_cw = cw >= 0;
+      if (!in_ccw && !in_cw) {
+        // Out of the mesh: through the boundary edge perpendicular to the ray, the outgoing
+        // boundary halfedge's first (as the walk around the vertex meets it first).
+        EdgeId e;
+        if (ccw == total_ + 1)
+          e = TMesh::edge(h_.back());
+        else if (cw == -1)
+          e = TMesh::edge(h_.front());
+        return {Target::kLeave, {}, e};
+      }
+      goal = in_ccw ? ccw : cw;
+    }
+    for (std::size_t i = 0; i < h_.size(); ++i) {
+      if (angle_[i] == goal) return {Target::kEdge, h_[i], {}};
+      if (!m.is_boundary(h_[i]) && angle_[i] < goal &&
+          goal < angle_[i] + (m.starts_at_corner(h_[i]) ? 1 : 2))
+        return {Target::kFace, h_[i], {}};
+    }
+    return {Target::kStar, {}, {}};  // cannot happen on a consistent fan
+  }
+
+  // True if some edge is perpendicular to a ray leaving along direction `a` from r.
+  bool has_perpendicular(HalfedgeId r, int a) const {
+    const int ar = angle_of(r);
+    for (int q : {a + 1, a - 1, a + 3, a - 3}) {
+      const int goal = boundary_ ? ar + q : ((ar + q) % 4 + 4) % 4;
+      if (boundary_ && (goal < 0 || goal > total_)) continue;
+      if (std::find(angle_.begin(), angle_.end(), goal) != angle_.end()) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::vector<HalfedgeId> h_;
+  std::vector<int> angle_;
+  int total_ = 0;
+  bool boundary_ = false;
+};
+
+class LocalRayCaster {
+ public:
+  LocalRayCaster(const TMesh& m, const KnotData& k, const FaceFrames& fr) : m_(m), k_(k), fr_(fr) {}
+
+  // The ray from from_vertex(from) in direction d of the frame of face(from).
+  RayReach cast(HalfedgeId from, LocalDir d) {
+    const VertexId origin = m_.from_vertex(from);
+    RayReach out;
     n_hits_ = 0;
-    VertexId at = v;        // the ray is at this vertex, on the vertex's own row
-    HalfedgeId crossing;    // or it has just crossed into the face on the left of this halfedge
+    along_ = 0;
+    VertexId at = origin;   // the ray is at this vertex,
+    HalfedgeId ref = from;  // heading `rel` quarter turns counter-clockwise from this halfedge,
+    int rel = turn(d, -FaceFrames::dir(m_, from));
+    FaceId face;  // or inside this face, heading `dir`, at coordinate `across`
+    LocalDir dir = 0;
+    double across = 0;
     const std::size_t limit = 4 * (m_.n_halfedges() + m_.n_faces()) + 16;
     for (std::size_t step = 0; n_hits_ < 2; ++step) {
       if (step > limit)
-        throw InvalidModel("Rule-1 ray from vertex " + std::to_string(v.idx()) + " in direction " +
-                           to_string(d) + " does not terminate: the mesh is inconsistent");
+        throw InvalidModel("Rule-1 ray from vertex " + std::to_string(origin.idx()) +
+                           " does not terminate: the mesh is inconsistent");
       if (at.is_valid()) {
-        if (HalfedgeId h = out_along(at, d_); h.is_valid()) {
-          at = m_.to_vertex(h);
-          if (has_perpendicular_edge(at)) hit(p_.along(at, d_));
-          continue;
+        if (fan_vertex_ != at) build_fan(at);
+        const Fan::Target go = fan_.toward(m_, ref, rel);
+        if (go.kind == Fan::Target::kStar) {
+          out.star = at;
+          return out;
         }
-        const HalfedgeId sector = sector_toward(at);
-        if (!sector.is_valid() || m_.is_boundary(sector)) {
-          leave_mesh(boundary_edge_at(at), p_.along(at, d_));
+        if (go.kind == Fan::Target::kLeave) {
+          leave_mesh(go.e);
           break;
         }
-        crossing = sector;
+        if (go.kind == Fan::Target::kEdge) {
+          along_ += k_.interval(TMesh::edge(go.h));
+          at = m_.to_vertex(go.h);
+          ref = TMesh::opposite(go.h);
+          rel = 2;
+          build_fan(at);
+          if (fan_.is_star()) {
+            out.star = at;
+            return out;
+          }
+          if (fan_.has_perpendicular(ref, rel)) hit(along_);
+          continue;
+        }
+        // Into the face on whose side `at` lies, perpendicular to that side.
+        face = m_.face(go.h);
+        const LocalDir side = FaceFrames::dir(m_, go.h);
+        dir = turn(side, 1);
+        across = along_axis(fr_.at(go.h), side);
         at = VertexId();
       }
-      // Cross face(crossing) to the side opposite the entry: the side running in rot(d, +1).
-      const FaceId f = m_.face(crossing);
-      const auto [vertex_exit, edge_exit] = exit_of(f, v);
-      if (vertex_exit.is_valid()) {
-        hit(p_.along(vertex_exit, d_));
-        at = vertex_exit;
-        continue;
+      along_ += fr_.extent(face, dir);
+      // The exit side runs in direction dir + 1; its halfedges from its first corner.
+      const LocalDir exit_dir = turn(dir, 1);
+      side_.clear();
+      HalfedgeId first;
+      m_.for_each_face_halfedge(face, [&](HalfedgeId h) {
+        if (FaceFrames::dir(m_, h) == exit_dir && m_.starts_at_corner(h)) first = h;
+      });
+      for (HalfedgeId g = first; first.is_valid() && FaceFrames::dir(m_, g) == exit_dir &&
+                                 (side_.empty() || !m_.starts_at_corner(g));
+           g = m_.next(g))
+        side_.push_back(g);
+      auto coord = [&](HalfedgeId h) { return along_axis(fr_.at(h), exit_dir); };  // from_vertex(h)
+      const double tol = fr_.tolerance;
+      bool through_vertex = false;
+      for (std::size_t i = 0; i + 1 < side_.size(); ++i) {
+        if (std::abs(coord(side_[i + 1]) - across) <= tol) {
+          hit(along_);
+          at = m_.to_vertex(side_[i]);
+          ref = side_[i + 1];
+          rel = turn(dir, -exit_dir);
+          through_vertex = true;
+          break;
+        }
       }
-      const VertexId on_side = m_.from_vertex(edge_exit);
-      hit(p_.along(on_side, d_));
-      const HalfedgeId beyond = TMesh::opposite(edge_exit);
+      if (through_vertex) continue;
+      HalfedgeId exit;
+      if (!side_.empty()) {
+        const double c0 = coord(side_.front()), c1 = coord(m_.next(side_.back()));
+        if (std::abs(across - c0) <= tol)
+          exit = side_.front();
+        else if (std::abs(across - c1) <= tol)
+          exit = side_.back();
+        else
+          for (std::size_t i = 0; i < side_.size() && !exit.is_valid(); ++i) {
+            const double a = coord(side_[i]), b = i + 1 < side_.size() ? coord(side_[i + 1]) : c1;
+            if ((a < across && across < b) || (b < across && across < a)) exit = side_[i];
+          }
+      }
+      if (!exit.is_valid())
+        throw InvalidModel("Rule-1 ray from vertex " + std::to_string(origin.idx()) +
+                           " cannot leave face " + std::to_string(face.idx()) +
+                           ": the face is not a rectangle in knot coordinates");
+      hit(along_);
+      const HalfedgeId beyond = TMesh::opposite(exit);
       if (m_.is_boundary(beyond)) {
-        leave_mesh(TMesh::edge(edge_exit), p_.along(on_side, d_));
+        leave_mesh(TMesh::edge(exit));
         break;
       }
-      crossing = beyond;
+      // Into the next face's frame: the crossing point is `gone` along the exit halfedge from its
+      // start, which is where `beyond` ends (the start of the halfedge after it).
+      const double gone = std::abs(across - coord(exit));
+      const LocalDir back = FaceFrames::dir(m_, beyond);
+      face = m_.face(beyond);
+      dir = turn(back, 1);
+      across = along_axis(fr_.at(m_.next(beyond)), back) - sign_of_local(back) * gone;
     }
-    return hits_;
+    out.reach = hits_;
+    return out;
   }
 
  private:
@@ -62,125 +221,134 @@ class RayCaster {
     if (n_hits_ < 2) hits_[n_hits_++] = value;
   }
 
-  // The ray leaves the mesh through boundary edge e at knot value a: phantom intervals follow.
-  void leave_mesh(EdgeId e, double a) {
+  void build_fan(VertexId v) {
+    fan_.build(m_, v);
+    fan_vertex_ = v;
+  }
+
+  // The ray leaves the mesh through boundary edge e: its phantom intervals follow.
+  void leave_mesh(EdgeId e) {
     std::array<double, 2> ph{0.0, 0.0};
     if (e.is_valid()) ph = k_.phantom(e);
-    hit(a + sign_ * ph[0]);
-    hit(a + sign_ * (ph[0] + ph[1]));
-  }
-
-  HalfedgeId out_along(VertexId u, Dir d) const {
-    HalfedgeId found;
-    m_.for_each_outgoing(u, [&](HalfedgeId h) {
-      if (p_.dir(h) == d) found = h;
-      return !found.is_valid();
-    });
-    return found;
-  }
-
-  bool has_perpendicular_edge(VertexId u) const {
-    bool found = false;
-    m_.for_each_outgoing(u, [&](HalfedgeId h) {
-      found = is_s_dir(p_.dir(h)) != is_s_dir(d_);
-      return !found;
-    });
-    return found;
-  }
-
-  // The outgoing halfedge whose left sector (up to the next edge counter-clockwise) contains the
-  // ray's direction strictly; invalid if none (cannot happen on a consistent mesh).
-  HalfedgeId sector_toward(VertexId u) const {
-    HalfedgeId found;
-    m_.for_each_outgoing(u, [&](HalfedgeId h) {
-      const int a = static_cast<int>(p_.dir(h));
-      const int b = static_cast<int>(p_.dir(m_.ccw_rotated(h)));
-      int span = (b - a + 4) % 4;
-      if (span == 0) span = 4;
-      const int off = (static_cast<int>(d_) - a + 4) % 4;
-      if (off > 0 && off < span) found = h;
-      return !found.is_valid();
-    });
-    return found;
-  }
-
-  // A boundary edge at u perpendicular to the ray: the one the ray leaves through.
-  EdgeId boundary_edge_at(VertexId u) const {
-    EdgeId found;
-    m_.for_each_outgoing(u, [&](HalfedgeId h) {
-      if (m_.is_boundary(TMesh::edge(h)) && is_s_dir(p_.dir(h)) != is_s_dir(d_)) found = TMesh::edge(h);
-      return !found.is_valid();
-    });
-    return found;
-  }
-
-  // Where the ray leaves face f: a non-corner vertex on the exit side at the ray's knot value, or
-  // else the halfedge of the exit side it crosses. Never a corner: a ray inside a face that
-  // reached a corner would be running along the face's side, which is another row.
-  std::pair<VertexId, HalfedgeId> exit_of(FaceId f, VertexId origin) const {
-    const Dir side_dir = rotate(d_, 1);
-    // The exit side's halfedges, from its first corner (faces start at corner 0, so the side
-    // may wrap around the loop's start).
-    ordered_.clear();
-    HalfedgeId first;
-    m_.for_each_face_halfedge(f, [&](HalfedgeId h) {
-      if (p_.dir(h) == side_dir && m_.starts_at_corner(h)) first = h;
-    });
-    if (first.is_valid())
-      for (HalfedgeId g = first; p_.dir(g) == side_dir && (ordered_.empty() || !m_.starts_at_corner(g)); g = m_.next(g))
-        ordered_.push_back(g);
-    const auto& ordered = ordered_;
-    for (std::size_t i = 0; i + 1 < ordered.size(); ++i) {
-      VertexId y = m_.to_vertex(ordered[i]);
-      if (p_.across(y, d_) == across_) return {y, HalfedgeId()};
-    }
-    if (!ordered.empty()) {
-      const double first = p_.across(m_.from_vertex(ordered.front()), d_);
-      const double last = p_.across(m_.to_vertex(ordered.back()), d_);
-      if (across_ == first) return {VertexId(), ordered.front()};
-      if (across_ == last) return {VertexId(), ordered.back()};
-      for (HalfedgeId h : ordered) {
-        const double a = p_.across(m_.from_vertex(h), d_), b = p_.across(m_.to_vertex(h), d_);
-        if ((a < across_ && across_ < b) || (b < across_ && across_ < a)) return {VertexId(), h};
-      }
-    }
-    throw InvalidModel("Rule-1 ray from vertex " + std::to_string(origin.idx()) +
-                       " cannot leave face " + std::to_string(f.idx()) +
-                       ": the face is not a rectangle in knot coordinates");
+    hit(along_ + ph[0]);
+    hit(along_ + ph[0] + ph[1]);
   }
 
   const TMesh& m_;
   const KnotData& k_;
-  const Parameterization& p_;
-  Dir d_ = Dir::kPlusS;
-  int sign_ = 1;
-  double across_ = 0;
+  const FaceFrames& fr_;
   std::array<double, 2> hits_{};
   int n_hits_ = 0;
-  mutable std::vector<HalfedgeId> ordered_;  // scratch, reused across rays
+  double along_ = 0;
+  Fan fan_;  // scratch, reused across rays: the fan of fan_vertex_
+  VertexId fan_vertex_;
+  std::vector<HalfedgeId> side_;  // likewise
 };
+
+// The first outgoing halfedge of v that has a face: the anchor's frame.
+HalfedgeId frame_halfedge(const TMesh& m, VertexId v) {
+  HalfedgeId found;
+  m.for_each_outgoing(v, [&](HalfedgeId h) {
+    if (!m.is_boundary(h)) found = h;
+    return !found.is_valid();
+  });
+  return found;
+}
+
+AnchorKnots anchor_knots(const TMesh& m, LocalRayCaster& rc, const FaceFrames& fr, VertexId v) {
+  AnchorKnots a;
+  const HalfedgeId h = frame_halfedge(m, v);
+  if (!h.is_valid()) return a;
+  std::array<std::array<double, 2>, 4> reach;
+  for (LocalDir d = 0; d < 4; ++d) {
+    const RayReach r = rc.cast(h, d);
+    if (r.star.is_valid()) {
+      a.star = r.star;
+      return a;
+    }
+    reach[static_cast<std::size_t>(d)] = r.reach;
+  }
+  a.face = m.face(h);
+  a.at = fr.at(h);
+  a.s = {reach[2][1] - reach[2][0], reach[2][0], reach[0][0], reach[0][1] - reach[0][0]};
+  a.t = {reach[3][1] - reach[3][0], reach[3][0], reach[1][0], reach[1][1] - reach[1][0]};
+  return a;
+}
 
 }  // namespace
 
-std::array<double, 2> cast_ray(const TMesh& mesh, const KnotData& knots, const Parameterization& p,
-                               VertexId v, Dir d) {
-  return RayCaster(mesh, knots, p).cast(v, d);
+std::array<double, 2> AnchorKnots::reach(LocalDir d) const {
+  switch (d) {
+    case 0:
+      return {s[2], s[2] + s[3]};
+    case 1:
+      return {t[2], t[2] + t[3]};
+    case 2:
+      return {s[1], s[1] + s[0]};
+    default:
+      return {t[1], t[1] + t[0]};
+  }
+}
+
+RayReach cast_local_ray(const TMesh& mesh, const KnotData& knots, const FaceFrames& frames,
+                        HalfedgeId from, LocalDir d) {
+  return LocalRayCaster(mesh, knots, frames).cast(from, d);
+}
+
+std::vector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
+                                              const FaceFrames& frames) {
+  std::vector<AnchorKnots> out(mesh.n_vertices());
+  LocalRayCaster rc(mesh, knots, frames);
+  for (std::size_t i = 0; i < mesh.n_vertices(); ++i)
+    if (!mesh.is_isolated(VertexId(i))) out[i] = anchor_knots(mesh, rc, frames, VertexId(i));
+  return out;
+}
+
+std::vector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
+                                    const std::vector<AnchorKnots>& anchors) {
+  std::vector<LocalKnots> out(mesh.n_vertices());
+  for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
+    const VertexId v(i);
+    if (mesh.is_isolated(v)) continue;
+    const AnchorKnots& a = anchors[i];
+    if (!a.is_defined())
+      throw InvalidModel("vertex " + std::to_string(i) +
+                         " has no Rule-1 knot vectors: a ray from it meets star point " +
+                         std::to_string(a.star.idx()));
+    // Local direction k of the anchor's face runs in chart direction g0 + k.
+    const int g0 = static_cast<int>(chart.dir(mesh.halfedge(a.face)));
+    const Param p = chart.param(v);
+    auto ray = [&](Dir g) { return a.reach(turn(static_cast<int>(g), -g0)); };
+    const auto sp = ray(Dir::kPlusS), sm = ray(Dir::kMinusS), tp = ray(Dir::kPlusT),
+               tm = ray(Dir::kMinusT);
+    LocalKnots& k = out[i];
+    k.s = {p.s - sm[1], p.s - sm[0], p.s, p.s + sp[0], p.s + sp[1]};
+    k.t = {p.t - tm[1], p.t - tm[0], p.t, p.t + tp[0], p.t + tp[1]};
+    for (double& x : k.s) x = chart.snap(x, Dir::kPlusS);
+    for (double& x : k.t) x = chart.snap(x, Dir::kPlusT);
+  }
+  return out;
 }
 
 std::vector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
                                             const Parameterization& p) {
-  std::vector<LocalKnots> out(mesh.n_vertices());
-  RayCaster rc(mesh, knots, p);
-  for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
-    VertexId v(i);
-    if (mesh.is_isolated(v)) continue;
-    const Param a = p.param(v);
-    const auto sp = rc.cast(v, Dir::kPlusS), sm = rc.cast(v, Dir::kMinusS);
-    const auto tp = rc.cast(v, Dir::kPlusT), tm = rc.cast(v, Dir::kMinusT);
-    out[i].s = {sm[1], sm[0], a.s, sp[0], sp[1]};
-    out[i].t = {tm[1], tm[0], a.t, tp[0], tp[1]};
-  }
-  return out;
+  const FaceFramesResult fr = compute_face_frames(mesh, knots);
+  if (!fr.ok) throw InvalidModel(fr.problems.front().message);
+  return chart_knots(mesh, p, compute_anchor_knots(mesh, knots, fr.frames));
+}
+
+std::array<double, 2> cast_ray(const TMesh& mesh, const KnotData& knots, const FaceFrames& frames,
+                               const Parameterization& p, VertexId v, Dir d) {
+  const HalfedgeId h = frame_halfedge(mesh, v);
+  if (!h.is_valid()) throw InvalidInput("vertex " + std::to_string(v.idx()) + " is on no face");
+  const int g0 = static_cast<int>(p.dir(mesh.halfedge(mesh.face(h))));
+  const RayReach r = cast_local_ray(mesh, knots, frames, h, turn(static_cast<int>(d), -g0));
+  if (r.star.is_valid())
+    throw InvalidModel("the ray from vertex " + std::to_string(v.idx()) + " meets star point " +
+                       std::to_string(r.star.idx()));
+  const int sign = sign_of(d);
+  const double a = p.along(v, d);
+  return {p.snap(a + sign * r.reach[0], d), p.snap(a + sign * r.reach[1], d)};
 }
 
 }  // namespace loftsman

@@ -7,9 +7,12 @@
 namespace loftsman {
 
 struct TSpline::Derived {
+  FaceFramesResult frames;
+  std::vector<AnchorKnots> anchors;
+  std::string anchors_error;  // set if Rule 1 could not be applied in the frames
   ParameterizationResult param;
   std::vector<LocalKnots> knots;
-  std::string knots_error;  // set if Rule 1 could not be applied
+  std::string knots_error;  // set if the knot vectors could not be put in the chart
 };
 
 TSpline::TSpline(TMesh mesh, KnotData knots, std::vector<Point3> points, std::vector<double> weights)
@@ -54,17 +57,48 @@ const TSpline::Derived& TSpline::derived() const {
   std::lock_guard lock(mutex_);
   if (!derived_) {
     auto d = std::make_shared<Derived>();
+    d->frames = compute_face_frames(mesh_, knots_);
+    if (d->frames.ok) {
+      try {
+        d->anchors = compute_anchor_knots(mesh_, knots_, d->frames.frames);
+      } catch (const InvalidModel& e) {
+        d->anchors_error = e.what();
+      }
+    }
     d->param = compute_parameterization(mesh_, knots_);
     if (d->param.ok) {
-      try {
-        d->knots = compute_local_knots(mesh_, knots_, d->param.param);
-      } catch (const InvalidModel& e) {
-        d->knots_error = e.what();
-      }
+      if (!d->frames.ok) d->knots_error = d->frames.problems.front().message;
+      else if (!d->anchors_error.empty()) d->knots_error = d->anchors_error;
+      else
+        try {
+          d->knots = chart_knots(mesh_, d->param.param, d->anchors);
+        } catch (const InvalidModel& e) {
+          d->knots_error = e.what();
+        }
     }
     derived_ = std::move(d);
   }
   return *derived_;
+}
+
+const FaceFramesResult& TSpline::face_frames_result() const { return derived().frames; }
+
+const FaceFrames& TSpline::face_frames() const {
+  const auto& r = derived().frames;
+  if (!r.ok) {
+    std::ostringstream os;
+    os << "the surface has faces that are not rectangles in their knot intervals:";
+    for (const auto& p : r.problems) os << "\n  - " << p.message;
+    throw InvalidModel(os.str());
+  }
+  return r.frames;
+}
+
+const std::vector<AnchorKnots>& TSpline::anchor_knots() const {
+  face_frames();
+  const auto& d = derived();
+  if (!d.anchors_error.empty()) throw InvalidModel(d.anchors_error);
+  return d.anchors;
 }
 
 const ParameterizationResult& TSpline::parameterization_result() const { return derived().param; }

@@ -4,8 +4,9 @@
 /// B_i(s,t) = N[s_i](s) N[t_i](t) with the Rule-1 knot vectors of control point i.
 ///
 /// Three kinds of state kept apart (docs/architecture.md): connectivity (TMesh), parametric data
-/// (KnotData) and geometry (a control point and a weight per vertex). Derived data (the global
-/// parameterization and the Rule-1 knot vectors) is computed on first use and cached; geometry
+/// (KnotData) and geometry (a control point and a weight per vertex). Derived data (the face-local
+/// frames, the Rule-1 knot vectors in them, and where the frames agree the global chart with the
+/// knot vectors in its coordinates) is computed on first use and cached; geometry
 /// edits keep it, anything else builds a new TSpline. The cache is filled under a lock, so const
 /// TSplines may be shared between threads.
 
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <vector>
 
+#include "loftsman/knots/face_frames.h"
 #include "loftsman/knots/knot_data.h"
 #include "loftsman/knots/parameterization.h"
 #include "loftsman/knots/rule1.h"
@@ -45,11 +47,19 @@ class TSpline {
   void set_point(VertexId v, const Point3& p) { points_[v.idx()] = p; }
   void set_weight(VertexId v, double w) { weights_[v.idx()] = w; }
 
-  /// The global parameterization, or the reasons it cannot be formed.
+  /// The frame of every face, or the faces that break Rule 1 (face sums).
+  const FaceFramesResult& face_frames_result() const;
+  /// \throw InvalidModel with the reasons if a face breaks Rule 1.
+  const FaceFrames& face_frames() const;
+  /// Rule-1 knot vectors in face-local frames, one per vertex; on any topology (undefined, with
+  /// the star point named, for a vertex whose rays meet a star point). \throw as face_frames().
+  const std::vector<AnchorKnots>& anchor_knots() const;
+
+  /// The global parameterization (chart), or the reasons it cannot be formed.
   const ParameterizationResult& parameterization_result() const;
   /// \throw InvalidModel with the reasons if there is no global parameterization.
   const Parameterization& parameterization() const;
-  /// Rule-1 knot vectors, one per vertex. \throw InvalidModel as parameterization().
+  /// Rule-1 knot vectors in the chart, one per vertex. \throw InvalidModel as parameterization().
   const std::vector<LocalKnots>& local_knots() const;
 
  private:

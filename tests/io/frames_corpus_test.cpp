@@ -1,0 +1,76 @@
+// Face-local Rule 1 against the global walk it replaced (support/frames_check.h) on the surfaces
+// the rest of the suite works with: every step of the demo hull and its deck, the shipped
+// fixtures, a lofted Series 60 hull, and a merge of unlike NURBS along a side.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "loftsman/examples/demo_hull.h"
+#include "loftsman/io/json_io.h"
+#include "loftsman/knots/builders.h"
+#include "loftsman/ops/loft_stations.h"
+#include "loftsman/ops/merge.h"
+#include "support/frames_check.h"
+#include "support/offset_data.h"
+
+namespace loftsman {
+namespace {
+
+using testing::expect_frames_match_global;
+
+TEST(FramesCorpus, DemoHullEveryStepAndDeck) {
+  const DemoSteps d = make_demo_steps();
+  expect_frames_match_global(d.base, "demo base");
+  expect_frames_match_global(d.refined_exact, "demo refined exactly");
+  expect_frames_match_global(d.refined, "demo refined");
+  expect_frames_match_global(d.creased_exact, "demo creased exactly");
+  expect_frames_match_global(d.final_surface, "demo final");
+  expect_frames_match_global(make_demo_deck(d.final_surface, d.sheer), "demo deck");
+}
+
+TEST(FramesCorpus, Fixtures) {
+  const std::filesystem::path dir =
+      std::filesystem::path(LOFTSMAN_SOURCE_DIR) / "tests" / "fixtures";
+  int n = 0;
+  for (const char* name : {"single_patch.tspline.json", "t_junction.tspline.json"}) {
+    const Model m = read_model(dir / name);
+    for (const NamedSurface& s : m.surfaces) {
+      expect_frames_match_global(s.surface, std::string(name) + " " + s.name);
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 2);
+}
+
+TEST(FramesCorpus, LoftedSeries60) {
+  StationLoftOptions o;
+  o.fit.tolerance = 0.01;
+  o.fit.fairness = 1e-4;
+  expect_frames_match_global(loft_stations(testing::series60_stations(), o), "Series 60 loft");
+  o.approximate_tolerance = 0.01;
+  expect_frames_match_global(loft_stations(testing::series60_stations(), o),
+                             "Series 60 approximate loft");
+}
+
+TEST(FramesCorpus, MergedUnlikeNurbs) {
+  auto grid = [](int nu, std::vector<double> u, double x0) {
+    TensorGrid g;
+    g.nu = nu;
+    g.nv = 4;
+    g.u_knots = std::move(u);
+    g.v_knots = {0, 0, 0, 0, 1, 1, 1, 1};
+    for (int j = 0; j < g.nv; ++j)
+      for (int i = 0; i < g.nu; ++i)
+        g.points.push_back({x0 + i, 1.0 * j, 0.2 * std::cos(x0 + i + j)});
+    return g;
+  };
+  const TensorGrid a = grid(5, {0, 0, 0, 0, 0.4, 1, 1, 1, 1}, 0);
+  const TensorGrid b = grid(6, {0, 0, 0, 0, 0.2, 0.5, 1, 1, 1, 1}, 4);
+  // The seam is a's last column and b's first, the same curve: unlike knots across it.
+  expect_frames_match_global(merge(a, DomainSide::kSMax, b, DomainSide::kSMin), "merge");
+}
+
+}  // namespace
+}  // namespace loftsman
