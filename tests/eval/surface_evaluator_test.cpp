@@ -5,6 +5,7 @@
 #include <random>
 #include <thread>
 
+#include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
 #include "support/random_tmesh.h"
 
@@ -17,7 +18,8 @@ namespace {
 TEST(SurfaceEvaluator, GridEqualsPointByPoint) {
   std::mt19937 rng(31);
   for (int c = 0; c < 4; ++c) {
-    auto ts = testing::random_tmesh(rng, {.removals = 2 + c, .zero_intervals = c % 2 == 1, .weights = c >= 2});
+    auto ts = testing::random_tmesh(
+        rng, {.removals = 2 + c, .zero_intervals = c % 2 == 1, .weights = c >= 2});
     ASSERT_TRUE(ts.has_value());
     BezierMesh bm(*ts);
     SurfaceEvaluator ev(bm);
@@ -57,7 +59,8 @@ TEST(SurfaceEvaluator, ConcurrentReadersAgree) {
   std::vector<Param> ps;
   std::uniform_real_distribution<double> u(0, 1);
   const ParamBox b = ev.bounds();
-  for (int k = 0; k < 2000; ++k) ps.push_back({b.s0 + b.width() * u(rng), b.t0 + b.height() * u(rng)});
+  for (int k = 0; k < 2000; ++k)
+    ps.push_back({b.s0 + b.width() * u(rng), b.t0 + b.height() * u(rng)});
   std::vector<SurfacePoint> expect(ps.size());
   ev.evaluate(ps, expect);
   std::vector<std::vector<SurfacePoint>> got(4, std::vector<SurfacePoint>(ps.size()));
@@ -74,6 +77,50 @@ TEST(SurfaceEvaluator, ConcurrentReadersAgree) {
       EXPECT_EQ(got[k][i].p, expect[i].p);
       EXPECT_EQ(direct[k][i], de.point(ps[i]));
     }
+}
+
+// The per-element API is the surface itself: at a location, the point, normal and derivatives
+// equal those at the location's chart parameter, derivatives with respect to the knot lengths
+// along the patch's axes; a location of every element corner lies on its neighbours' patches.
+TEST(SurfaceEvaluator, LocationsGiveTheSurfaceWithoutTheChart) {
+  std::mt19937 rng(12);
+  for (int c = 0; c < 3; ++c) {
+    auto ts = testing::random_tmesh(rng, {.zero_intervals = c == 1, .weights = c == 2});
+    ASSERT_TRUE(ts.has_value());
+    const BezierMesh bm(*ts);
+    const SurfaceEvaluator ev(bm);
+    const DirectEvaluator de(*ts);
+    std::uniform_real_distribution<double> unit(0, 1);
+    for (std::size_t e = 0; e < bm.n_elements(); ++e) {
+      const SurfaceLocation l(static_cast<std::uint32_t>(e), unit(rng), unit(rng));
+      const Param p = bm.chart_param(l);
+      const SurfaceDerivatives a = ev.derivatives(l), b = de.derivatives(p);
+      EXPECT_LE(distance(a.p, b.p), 1e-12 * 10) << "element " << e;
+      EXPECT_LE(norm(a.ds - b.ds), 1e-11 * std::max(1.0, norm(b.ds))) << "element " << e;
+      EXPECT_LE(norm(a.dt - b.dt), 1e-11 * std::max(1.0, norm(b.dt))) << "element " << e;
+      EXPECT_LE(norm(a.dst - b.dst), 1e-10 * std::max(1.0, norm(b.dst))) << "element " << e;
+      EXPECT_LE(distance(ev.point(l), b.p), 1e-12 * 10);
+      EXPECT_LE(distance(ev.point_normal(l).p, b.p), 1e-12 * 10);
+      EXPECT_LE(norm(ev.point_normal(l).n.as_vec() - de.evaluate(p).normal.as_vec()), 1e-10);
+      // locate inverts chart_param inside the element.
+      const SurfaceLocation back = ev.locate(p);
+      EXPECT_EQ(back.element, l.element);
+      EXPECT_NEAR(back.u, l.u, 1e-12);
+      EXPECT_NEAR(back.v, l.v, 1e-12);
+    }
+  }
+}
+
+TEST(SurfaceEvaluator, ALocationOfNoElementIsRefused) {
+  std::mt19937 rng(5);
+  auto ts = testing::random_tmesh(rng);
+  ASSERT_TRUE(ts.has_value());
+  const BezierMesh bm(*ts);
+  const SurfaceEvaluator ev(bm);
+  const SurfaceLocation bad(static_cast<std::uint32_t>(bm.n_elements()), 0.5, 0.5);
+  EXPECT_THROW(ev.point(bad), InvalidInput);
+  EXPECT_THROW(ev.evaluate(bad), InvalidInput);
+  EXPECT_THROW(ev.locate({ev.bounds().s1 + 1, 0}), InvalidInput);
 }
 
 }  // namespace

@@ -4,15 +4,16 @@
 
 #include <map>
 #include <random>
+#include <set>
 
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/eval/surface_evaluator.h"
+#include "loftsman/knots/builders.h"
 #include "support/meshes.h"
 #include "support/random_tmesh.h"
 
 namespace loftsman {
 namespace {
-
 
 // Cache evaluation equals direct blending-function evaluation (algorithms.md 11.5).
 void expect_cache_equals_direct(const TSpline& ts, std::mt19937& rng, int n = 500) {
@@ -162,11 +163,13 @@ namespace {
 
 // Index-line meshes whose vertex ids follow `reference` where the (i, j) position is shared, new
 // vertices after them: the stable-id contract of edits, for testing rebuilds.
-FaceList renumbered_like(const IndexLines& lines, const std::vector<std::array<int, 2>>& reference) {
+FaceList renumbered_like(const IndexLines& lines,
+                         const std::vector<std::array<int, 2>>& reference) {
   std::vector<std::array<int, 2>> ij;
   FaceList fl = face_list_from_index_lines(lines, &ij);
   std::map<std::array<int, 2>, std::uint32_t> ref;
-  for (std::size_t v = 0; v < reference.size(); ++v) ref[reference[v]] = static_cast<std::uint32_t>(v);
+  for (std::size_t v = 0; v < reference.size(); ++v)
+    ref[reference[v]] = static_cast<std::uint32_t>(v);
   std::vector<std::uint32_t> to(ij.size());
   std::uint32_t next = static_cast<std::uint32_t>(reference.size());
   for (std::size_t v = 0; v < ij.size(); ++v) to[v] = ref.count(ij[v]) ? ref[ij[v]] : next++;
@@ -175,7 +178,8 @@ FaceList renumbered_like(const IndexLines& lines, const std::vector<std::array<i
   for (std::size_t v = 0; v < ij.size(); ++v) out.points[to[v]] = fl.points[v];
   for (auto& f : out.faces)
     for (VertexId& v : f.loop) v = VertexId(to[v.idx()]);
-  for (auto& iv : out.intervals) iv = {VertexId(to[iv.a.idx()]), VertexId(to[iv.b.idx()]), iv.value};
+  for (auto& iv : out.intervals)
+    iv = {VertexId(to[iv.a.idx()]), VertexId(to[iv.b.idx()]), iv.value};
   out.origin.vertex = VertexId(to[fl.origin.vertex.idx()]);
   return out;
 }
@@ -201,20 +205,23 @@ TEST(BezierMeshRebuild, TopologyEditRebuildsOnlyWhatItTouched) {
   for (auto& p : before_list.points) p.z = std::sin(0.3 * p.x) * std::cos(0.2 * p.y);
   FaceList after_list = renumbered_like(grid_lines(n, 20, 9), ij);
   for (auto& p : after_list.points) p.z = std::sin(0.3 * p.x) * std::cos(0.2 * p.y);
-  const TSpline before = tspline_from_face_list(before_list), after = tspline_from_face_list(after_list);
+  const TSpline before = tspline_from_face_list(before_list),
+                after = tspline_from_face_list(after_list);
   const BezierMesh old_mesh(before);
   const BezierMesh rebuilt(after, old_mesh, before);
   const BezierMesh fresh(after);
   ASSERT_EQ(rebuilt.n_elements(), fresh.n_elements());
   EXPECT_GT(rebuilt.n_rebuilt(), 0u);
-  EXPECT_LT(rebuilt.n_rebuilt(), fresh.n_elements() / 4) << "an edit near one corner rebuilt most of the mesh";
+  EXPECT_LT(rebuilt.n_rebuilt(), fresh.n_elements() / 4)
+      << "an edit near one corner rebuilt most of the mesh";
   // Same mesh as a fresh build: boxes, functions and patches.
   for (std::size_t e = 0; e < fresh.n_elements(); ++e) {
     const auto a = rebuilt.element(e), b = fresh.element(e);
     ASSERT_EQ(a.box, b.box);
-    ASSERT_TRUE(std::equal(rebuilt.functions(e).begin(), rebuilt.functions(e).end(), fresh.functions(e).begin(),
-                           fresh.functions(e).end()));
-    for (int k = 0; k < 16; ++k) EXPECT_NEAR(distance(a.patch[k].project(), b.patch[k].project()), 0.0, 1e-14);
+    ASSERT_TRUE(std::equal(rebuilt.functions(e).begin(), rebuilt.functions(e).end(),
+                           fresh.functions(e).begin(), fresh.functions(e).end()));
+    for (int k = 0; k < 16; ++k)
+      EXPECT_NEAR(distance(a.patch[k].project(), b.patch[k].project()), 0.0, 1e-14);
   }
   std::mt19937 rng(3);
   DirectEvaluator de(after);
@@ -256,6 +263,109 @@ TEST(BezierMeshRebuild, KnotIntervalEditNearTheEnd) {
     const Param p{us(rng), ut(rng)};
     EXPECT_LE(distance(de.point(p), se.point(p)), 1e-12 * 20);
   }
+}
+
+// Every element lies in the face its frame names, at the rectangle of that face's frame its chart
+// box turns into, and the elements of each face tile it: keyed by (face, local box), also when
+// the faces' frames are turned against the chart.
+TEST(BezierMeshFrames, ElementsTileTheirFacesInFaceLocalRectangles) {
+  std::mt19937 rng(41);
+  for (int k = 0; k < 12; ++k) {
+    const auto base = testing::random_tmesh(rng, {.zero_intervals = k % 2 == 1});
+    ASSERT_TRUE(base.has_value());
+    const TSpline ts = testing::with_turned_frames(*base, 100u + k);
+    const TMesh& m = ts.mesh();
+    const FaceFrames& fr = ts.face_frames();
+    const Parameterization& p = ts.parameterization();
+    const BezierMesh bm(ts);
+    std::vector<double> covered(m.n_faces(), 0.0);
+    for (std::size_t e = 0; e < bm.n_elements(); ++e) {
+      const BezierElement el = bm.element(e);
+      const FaceId f = el.frame.face;
+      ASSERT_TRUE(f.is_valid());
+      const ParamBox& fb = p.face_box[f.idx()];
+      EXPECT_TRUE(fb.contains({el.box.s0, el.box.t0}) && fb.contains({el.box.s1, el.box.t1}))
+          << "element " << e;
+      const FaceRect& r = el.frame.local;
+      EXPECT_GE(r.u0, -1e-12);
+      EXPECT_GE(r.v0, -1e-12);
+      EXPECT_LE(r.u1, fr.size[f.idx()][0] + 1e-12);
+      EXPECT_LE(r.v1, fr.size[f.idx()][1] + 1e-12);
+      // The patch's u axis (chart +s) runs along the face-frame axis that has the box's width.
+      const bool u_along_u = el.frame.u_dir % 2 == 0;
+      EXPECT_NEAR(u_along_u ? r.u1 - r.u0 : r.v1 - r.v0, el.du, 1e-12);
+      EXPECT_NEAR(u_along_u ? r.v1 - r.v0 : r.u1 - r.u0, el.dv, 1e-12);
+      EXPECT_EQ(turn(static_cast<int>(p.dir(m.halfedge(f))), el.frame.u_dir), 0) << "element " << e;
+      covered[f.idx()] += (r.u1 - r.u0) * (r.v1 - r.v0);
+    }
+    for (std::size_t f = 0; f < m.n_faces(); ++f)
+      if (p.face_in_domain[f]) {
+        EXPECT_NEAR(covered[f], fr.size[f][0] * fr.size[f][1], 1e-12) << "face " << f;
+      }
+  }
+}
+
+// Dense operators (the form star-point elements store) give the same patches as the 1-D rows,
+// term for term, and stay current under point moves and rebuilds.
+TEST(BezierMeshDense, DenseOperatorsGiveTheSamePatchesAndUpdates) {
+  std::mt19937 rng(8);
+  const auto ts0 = testing::random_tmesh(rng, {.weights = true});
+  ASSERT_TRUE(ts0.has_value());
+  TSpline ts = *ts0;
+  const BezierMesh rows(ts);
+  BezierMesh dense(ts, {.dense_operators = true});
+  ASSERT_EQ(rows.n_elements(), dense.n_elements());
+  EXPECT_EQ(rows.stats().dense_rows, 0u);
+  EXPECT_EQ(dense.stats().dense_rows, dense.stats().operator_terms);
+  for (std::size_t e = 0; e < rows.n_elements(); ++e) {
+    EXPECT_EQ(rows.operator_kind(e), OperatorKind::kRows);
+    EXPECT_EQ(dense.operator_kind(e), OperatorKind::kDense);
+    EXPECT_EQ(rows.operator_rows(e), dense.operator_rows(e)) << "element " << e;
+    const auto a = rows.element(e).patch, b = dense.element(e).patch;
+    for (int q = 0; q < 16; ++q) {
+      EXPECT_EQ(a[q].x, b[q].x);
+      EXPECT_EQ(a[q].w, b[q].w);
+    }
+  }
+  // Move two points: the dense cache recomputes their supports and equals a fresh extraction.
+  const std::vector<VertexId> moved{VertexId(5u), VertexId(17u)};
+  for (VertexId v : moved) ts.set_point(v, ts.point(v) + Vec3(0.3, -0.2, 0.7));
+  EXPECT_EQ(dense.update_points(ts, moved), [&] {
+    std::set<std::uint32_t> s;
+    for (VertexId v : moved)
+      for (std::uint32_t e : dense.support(v)) s.insert(e);
+    return s.size();
+  }());
+  const BezierMesh fresh(ts, {.dense_operators = true});
+  for (std::size_t e = 0; e < fresh.n_elements(); ++e)
+    for (int q = 0; q < 16; ++q) {
+      EXPECT_DOUBLE_EQ(dense.element(e).patch[q].y, fresh.element(e).patch[q].y) << "element " << e;
+      EXPECT_DOUBLE_EQ(dense.element(e).patch[q].w, fresh.element(e).patch[q].w) << "element " << e;
+    }
+  // A rebuild after a geometry change keeps the dense form.
+  const BezierMesh rebuilt(ts, dense, *ts0);
+  for (std::size_t e = 0; e < rebuilt.n_elements(); ++e)
+    EXPECT_EQ(rebuilt.operator_kind(e), OperatorKind::kDense);
+}
+
+TEST(BezierMeshFrames, BoundarySidesAreTheDomainsOutline) {
+  const TSpline ts = tspline_from_face_list(face_list_from_index_lines(testing::l_shaped_lines()));
+  const BezierMesh bm(ts);
+  const ParamBox d = bm.bounds();
+  double length = 0;
+  for (std::size_t e = 0; e < bm.n_elements(); ++e) {
+    const ParamBox& b = bm.element(e).box;
+    for (int k = 0; k < 4; ++k) {
+      if (!bm.is_boundary_side(e, k)) continue;
+      length += k % 2 == 0 ? b.width() : b.height();
+      // A side on the outline lies on the outer rectangle or on the L's inner corner lines s = 1,
+      // t = 1.
+      const double at = k == 0 ? b.t0 : k == 1 ? b.s1 : k == 2 ? b.t1 : b.s0;
+      EXPECT_TRUE(at == d.s0 || at == d.s1 || at == d.t0 || at == d.t1 || at == 1.0)
+          << "element " << e;
+    }
+  }
+  EXPECT_DOUBLE_EQ(length, 12.0);  // the L of arms 3 and 1: 3 + 1 + 2 + 2 + 1 + 3
 }
 
 }  // namespace

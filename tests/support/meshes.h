@@ -51,6 +51,40 @@ inline TSpline shaped(const IndexLines& lines, unsigned seed) {
   return tspline_from_face_list(fl);
 }
 
+/// The same surface with each face's corner 0 moved to a random one of its corners: every face's
+/// frame turns by a random number of quarter turns (the chart may turn with face 0).
+inline TSpline with_turned_frames(const TSpline& ts, unsigned seed) {
+  const TMesh& m = ts.mesh();
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> pick(0, 3);
+  std::vector<FaceLoop> loops;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) {
+    const auto hs = m.face_halfedges(FaceId(f));
+    std::vector<std::size_t> corner_at;
+    for (std::size_t i = 0; i < hs.size(); ++i)
+      if (m.starts_at_corner(hs[i])) corner_at.push_back(i);
+    const std::size_t start = corner_at[static_cast<std::size_t>(pick(rng))];
+    FaceLoop loop;
+    for (std::size_t i = 0; i < hs.size(); ++i) {
+      const HalfedgeId h = hs[(start + i) % hs.size()];
+      if (m.starts_at_corner(h)) loop.corners.push_back(static_cast<int>(i));
+      loop.loop.push_back(m.from_vertex(h));
+    }
+    loops.push_back(loop);
+  }
+  TMesh turned = TMesh::from_faces(m.n_vertices(), loops);
+  KnotData kd = ts.knots();
+  kd.intervals.assign(turned.n_edges(), 0);
+  kd.phantoms.assign(turned.n_edges(), {0, 0});
+  for (std::size_t e = 0; e < turned.n_edges(); ++e) {
+    const HalfedgeId h = TMesh::halfedge(EdgeId(e), 0);
+    const EdgeId old = TMesh::edge(m.find_halfedge(turned.from_vertex(h), turned.to_vertex(h)));
+    kd.intervals[e] = ts.knots().interval(old);
+    kd.phantoms[e] = ts.knots().phantom(old);
+  }
+  return TSpline(std::move(turned), std::move(kd), ts.points(), ts.weights());
+}
+
 /// The scale that absolute test tolerances are relative to: the largest control-point coordinate,
 /// at least 1.
 inline double max_coordinate(const TSpline& ts) {

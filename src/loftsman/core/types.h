@@ -82,6 +82,12 @@ struct FaceUV {
   constexpr bool operator==(const FaceUV&) const = default;
 };
 
+/// An axis-aligned rectangle in the local frame of one face.
+struct FaceRect {
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  constexpr bool operator==(const FaceRect&) const = default;
+};
+
 /// An axis-aligned rectangle in parameter space.
 struct ParamBox {
   double s0 = 0, s1 = 0, t0 = 0, t1 = 0;

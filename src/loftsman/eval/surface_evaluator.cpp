@@ -78,21 +78,29 @@ std::string fmt(double x) {
 
 }  // namespace
 
-std::int64_t SurfaceEvaluator::element_of(Param p) const {
-  const std::int64_t e = mesh_->find(p);
-  if (e < 0) {
+BezierElement SurfaceEvaluator::element(const SurfaceLocation& l) const {
+  if (l.element >= mesh_->n_elements())
+    throw InvalidInput("element " + std::to_string(l.element) +
+                       " does not exist: the surface has " + std::to_string(mesh_->n_elements()) +
+                       " Bezier elements");
+  return mesh_->element(l.element);
+}
+
+SurfaceLocation SurfaceEvaluator::locate(Param p) const {
+  const auto l = mesh_->locate(p);
+  if (!l) {
     const ParamBox b = mesh_->bounds();
     throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) +
                        ") is outside the surface's domain [" + fmt(b.s0) + ", " + fmt(b.s1) +
                        "] x [" + fmt(b.t0) + ", " + fmt(b.t1) + "]");
   }
-  return e;
+  return *l;
 }
 
-HomogeneousJet SurfaceEvaluator::homogeneous(Param p) const {
-  const BezierElement& el = mesh_->element(static_cast<std::size_t>(element_of(p)));
-  const double hs = el.box.width(), ht = el.box.height();
-  const Bernstein3 bu = bernstein3((p.s - el.box.s0) / hs), bv = bernstein3((p.t - el.box.t0) / ht);
+HomogeneousJet SurfaceEvaluator::homogeneous(const SurfaceLocation& l) const {
+  const BezierElement el = element(l);
+  const double hs = el.du, ht = el.dv;
+  const Bernstein3 bu = bernstein3(l.u), bv = bernstein3(l.v);
   HomogeneousJet h{};
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
@@ -107,6 +115,41 @@ HomogeneousJet SurfaceEvaluator::homogeneous(Param p) const {
   return h;
 }
 
+SurfaceDerivatives SurfaceEvaluator::derivatives(const SurfaceLocation& l) const {
+  const HomogeneousJet h = homogeneous(l);
+  if (!(h.d[0].w > 0))
+    throw InvalidInput("the surface is undefined at (" + fmt(l.u) + ", " + fmt(l.v) +
+                       ") of element " + std::to_string(l.element) + ": weight sum " +
+                       fmt(h.d[0].w));
+  return rational_derivatives(h);
+}
+
+Point3 SurfaceEvaluator::point(const SurfaceLocation& l) const {
+  const BezierElement el = element(l);
+  const Bernstein3 bu = bernstein3(l.u), bv = bernstein3(l.v);
+  HPoint h{};
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) h += el.patch[i + 4 * j] * (bu.b[i] * bv.b[j]);
+  return h.project();
+}
+
+PointNormal SurfaceEvaluator::point_normal(const SurfaceLocation& l) const {
+  const BezierElement el = element(l);
+  double bu[4], du[4], bv[4], dv[4];
+  bernstein_d1(l.u, bu, du);
+  bernstein_d1(l.v, bv, dv);
+  return to_point_normal(patch_d1(el.patch, bu, du, bv, dv), 1.0 / el.du, 1.0 / el.dv,
+                         el.polynomial);
+}
+
+SurfacePoint SurfaceEvaluator::evaluate(const SurfaceLocation& l) const {
+  return differential_geometry(derivatives(l));
+}
+
+HomogeneousJet SurfaceEvaluator::homogeneous(Param p) const {
+  return homogeneous(locate(p));
+}
+
 SurfaceDerivatives SurfaceEvaluator::derivatives(Param p) const {
   const HomogeneousJet h = homogeneous(p);
   if (!(h.d[0].w > 0))
@@ -116,22 +159,11 @@ SurfaceDerivatives SurfaceEvaluator::derivatives(Param p) const {
 }
 
 Point3 SurfaceEvaluator::point(Param p) const {
-  const BezierElement& el = mesh_->element(static_cast<std::size_t>(element_of(p)));
-  const Bernstein3 bu = bernstein3((p.s - el.box.s0) / el.box.width());
-  const Bernstein3 bv = bernstein3((p.t - el.box.t0) / el.box.height());
-  HPoint h{};
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) h += el.patch[i + 4 * j] * (bu.b[i] * bv.b[j]);
-  return h.project();
+  return point(locate(p));
 }
 
 PointNormal SurfaceEvaluator::point_normal(Param p) const {
-  const BezierElement& el = mesh_->element(static_cast<std::size_t>(element_of(p)));
-  const double ih = 1.0 / el.box.width(), iv = 1.0 / el.box.height();
-  double bu[4], du[4], bv[4], dv[4];
-  bernstein_d1((p.s - el.box.s0) * ih, bu, du);
-  bernstein_d1((p.t - el.box.t0) * iv, bv, dv);
-  return to_point_normal(patch_d1(el.patch, bu, du, bv, dv), ih, iv, el.polynomial);
+  return point_normal(locate(p));
 }
 
 SurfacePoint SurfaceEvaluator::evaluate(Param p) const {

@@ -22,8 +22,21 @@ class SurfaceEvaluator {
   /// Keeps a reference: the mesh must outlive the evaluator; patch updates are seen at once.
   explicit SurfaceEvaluator(const BezierMesh& mesh) : mesh_(&mesh) {}
 
+  // -- per element: the surface without a global chart ----------------------------------------
+  // Derivatives are with respect to the knot lengths along the patch's u and v (d/du / du,
+  // BezierElement), which on an element of the chart are d/ds and d/dt.
+  /// \throw InvalidInput if the element does not exist.
+  HomogeneousJet homogeneous(const SurfaceLocation& l) const;
+  SurfaceDerivatives derivatives(const SurfaceLocation& l) const;
+  Point3 point(const SurfaceLocation& l) const;
+  PointNormal point_normal(const SurfaceLocation& l) const;
+  SurfacePoint evaluate(const SurfaceLocation& l) const;
+
+  // -- the global (s, t) chart, a thin layer on top --------------------------------------------
   ParamBox bounds() const { return mesh_->bounds(); }
   bool in_domain(Param p) const { return mesh_->find(p) >= 0; }
+  /// \throw InvalidInput outside the domain.
+  SurfaceLocation locate(Param p) const;
 
   /// \throw InvalidInput outside the domain.
   HomogeneousJet homogeneous(Param p) const;
@@ -35,10 +48,11 @@ class SurfaceEvaluator {
   void point_normal(std::span<const Param> params, std::span<PointNormal> out) const;
 
   /// Points and normals on the grid s[i] x t[j] (each nondecreasing), out[i + s.size() * j].
-  void point_normal_grid(std::span<const double> s, std::span<const double> t, std::span<PointNormal> out) const;
+  void point_normal_grid(std::span<const double> s, std::span<const double> t,
+                         std::span<PointNormal> out) const;
 
  private:
-  std::int64_t element_of(Param p) const;
+  BezierElement element(const SurfaceLocation& l) const;
   const BezierMesh* mesh_;
 };
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 
 #include "loftsman/basis/bernstein.h"
@@ -52,6 +52,31 @@ class RowTable {
   std::unordered_map<Key, std::uint32_t, Hash> index_;
 };
 
+// The element's face and its rectangle there: chart offsets from the face's corner 0 turned into
+// the face's frame, whose u axis runs in chart direction dir(halfedge(f)).
+ElementFrame element_frame(const TMesh& m, const Parameterization& par, FaceId f,
+                           const ParamBox& b) {
+  const int g0 = static_cast<int>(par.dir(m.halfedge(f)));
+  const Param c = par.param(m.corners(f)[0]);
+  auto local = [&](double s, double t) {
+    const double ds = s - c.s, dt = t - c.t;
+    switch (g0) {
+      case 0:
+        return FaceUV{ds, dt};
+      case 1:
+        return FaceUV{dt, -ds};
+      case 2:
+        return FaceUV{-ds, -dt};
+      default:
+        return FaceUV{-dt, ds};
+    }
+  };
+  const FaceUV a = local(b.s0, b.t0), z = local(b.s1, b.t1);
+  return {f,
+          {std::min(a.u, z.u), std::max(a.u, z.u), std::min(a.v, z.v), std::max(a.v, z.v)},
+          turn(0, -g0)};
+}
+
 }  // namespace
 
 SpanLocator::SpanLocator(const std::vector<double>& lines) : lines_(lines) {
@@ -69,11 +94,15 @@ SpanLocator::SpanLocator(const std::vector<double>& lines) : lines_(lines) {
   }
 }
 
-BezierMesh::BezierMesh(const TSpline& ts) { build(ts, nullptr, nullptr); }
+BezierMesh::BezierMesh(const TSpline& ts, const ExtractOptions& options) : options_(options) {
+  build(ts, nullptr, nullptr);
+}
 
 BezierMesh::BezierMesh(const TSpline& edited, const BezierMesh& previous, const TSpline& before) {
   if (before.n_control_points() != previous.n_vertices_)
-    throw InvalidInput("rebuild: the previous Bezier mesh was not built from the given 'before' surface");
+    throw InvalidInput(
+        "rebuild: the previous Bezier mesh was not built from the given 'before' surface");
+  options_ = previous.options_;
   build(edited, &previous, &before);
 }
 
@@ -92,14 +121,18 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   s_lines_ = unique_sorted(std::move(ss));
   t_lines_ = unique_sorted(std::move(tt));
   const int ns = static_cast<int>(s_lines_.size()), nt = static_cast<int>(t_lines_.size());
-  if (ns < 2 || nt < 2) throw InvalidModel("the surface has no face of positive area in parameter space");
+  if (ns < 2 || nt < 2)
+    throw InvalidModel("the surface has no face of positive area in parameter space");
   const int ci = ns - 1, cj = nt - 1;  // cells
   s_locate_ = SpanLocator(s_lines_);
   t_locate_ = SpanLocator(t_lines_);
-  auto cell = [&](int i, int j) { return static_cast<std::size_t>(i) + static_cast<std::size_t>(ci) * j; };
+  auto cell = [&](int i, int j) {
+    return static_cast<std::size_t>(i) + static_cast<std::size_t>(ci) * j;
+  };
 
-  // Cells inside faces of positive area.
+  // Cells inside faces of positive area, and the face of each.
   std::vector<char> inside(static_cast<std::size_t>(ci) * cj, 0);
+  std::vector<std::uint32_t> cell_face(static_cast<std::size_t>(ci) * cj, 0);
   bounds_ = par.domain;
   for (std::size_t f = 0; f < par.face_box.size(); ++f) {
     const ParamBox& b = par.face_box[f];
@@ -107,24 +140,33 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
     const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
     for (int j = j0; j < j1; ++j)
-      for (int i = i0; i < i1; ++i) inside[cell(i, j)] = 1;
+      for (int i = i0; i < i1; ++i) {
+        inside[cell(i, j)] = 1;
+        cell_face[cell(i, j)] = static_cast<std::uint32_t>(f);
+      }
   }
-  if (bounds_.s0 > bounds_.s1) throw InvalidModel("the surface has no face of positive area in parameter space");
+  if (bounds_.s0 > bounds_.s1)
+    throw InvalidModel("the surface has no face of positive area in parameter space");
 
   // Knot lines: vmark[i + ns * j] covers line s_i across cell row j; hmark[i + ci * j] covers line
   // t_j across cell column i.
-  std::vector<char> vmark(static_cast<std::size_t>(ns) * cj, 0), hmark(static_cast<std::size_t>(ci) * nt, 0);
+  std::vector<char> vmark(static_cast<std::size_t>(ns) * cj, 0),
+      hmark(static_cast<std::size_t>(ci) * nt, 0);
   auto mark_v = [&](int i, double t0, double t1) {
-    for (int j = t_locate_.first_at_or_above(t0); j < cj && t_lines_[j] < t1; ++j) vmark[i + static_cast<std::size_t>(ns) * j] = 1;
+    for (int j = t_locate_.first_at_or_above(t0); j < cj && t_lines_[j] < t1; ++j)
+      vmark[i + static_cast<std::size_t>(ns) * j] = 1;
   };
   auto mark_h = [&](int j, double s0, double s1) {
-    for (int i = s_locate_.first_at_or_above(s0); i < ci && s_lines_[i] < s1; ++i) hmark[i + static_cast<std::size_t>(ci) * j] = 1;
+    for (int i = s_locate_.first_at_or_above(s0); i < ci && s_lines_[i] < s1; ++i)
+      hmark[i + static_cast<std::size_t>(ci) * j] = 1;
   };
   for (std::size_t e = 0; e < m.n_edges(); ++e) {
     HalfedgeId h = TMesh::halfedge(EdgeId(e), 0);
     const Param a = par.param(m.from_vertex(h)), b = par.param(m.to_vertex(h));
-    if (is_s_dir(par.dir(h))) mark_h(t_locate_.index(a.t), std::min(a.s, b.s), std::max(a.s, b.s));
-    else mark_v(s_locate_.index(a.s), std::min(a.t, b.t), std::max(a.t, b.t));
+    if (is_s_dir(par.dir(h)))
+      mark_h(t_locate_.index(a.t), std::min(a.s, b.s), std::max(a.s, b.s));
+    else
+      mark_v(s_locate_.index(a.s), std::min(a.t, b.t), std::max(a.t, b.t));
   }
   for (std::size_t v = 0; v < knots.size(); ++v) {
     if (m.is_isolated(VertexId(v))) continue;
@@ -141,16 +183,20 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // no knot line inside, so splitting it anywhere is fine.
   cell_element_.assign(static_cast<std::size_t>(ci) * cj, -1);
   std::vector<ParamBox> boxes;
+  std::vector<ElementFrame> frames;
   for (int j = 0; j < cj; ++j)
     for (int i = 0; i < ci; ++i) {
       if (!inside[cell(i, j)] || cell_element_[cell(i, j)] >= 0) continue;
       int i1 = i + 1;
-      while (i1 < ci && !vmark[i1 + static_cast<std::size_t>(ns) * j] && inside[cell(i1, j)] && cell_element_[cell(i1, j)] < 0) ++i1;
+      while (i1 < ci && !vmark[i1 + static_cast<std::size_t>(ns) * j] && inside[cell(i1, j)] &&
+             cell_element_[cell(i1, j)] < 0)
+        ++i1;
       int j1 = j + 1;
       for (; j1 < cj; ++j1) {
         bool ok = true;
         for (int x = i; x < i1 && ok; ++x)
-          ok = inside[cell(x, j1)] && cell_element_[cell(x, j1)] < 0 && !hmark[x + static_cast<std::size_t>(ci) * j1] &&
+          ok = inside[cell(x, j1)] && cell_element_[cell(x, j1)] < 0 &&
+               !hmark[x + static_cast<std::size_t>(ci) * j1] &&
                (x == i || !vmark[x + static_cast<std::size_t>(ns) * j1]);
         if (!ok) break;
       }
@@ -158,8 +204,10 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       for (int y = j; y < j1; ++y)
         for (int x = i; x < i1; ++x) cell_element_[cell(x, y)] = id;
       boxes.push_back({s_lines_[i], s_lines_[i1], t_lines_[j], t_lines_[j1]});
+      frames.push_back(element_frame(m, par, FaceId(cell_face[cell(i, j)]), boxes.back()));
     }
   boxes_.assign(boxes.begin(), boxes.end());
+  frames_.assign(frames.begin(), frames.end());
   patches_.resize(boxes_.size());  // left unwritten: update_all fills them in parallel
   polynomial_.resize(boxes_.size());
 
@@ -180,7 +228,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     for (std::size_t v = 0; v < std::max(n_old, knots.size()); ++v) {
       const bool in_new = v < knots.size() && !m.is_isolated(VertexId(v));
       const bool in_old = v < n_old && !before->mesh().is_isolated(VertexId(v));
-      const bool same = in_new && in_old && knots[v] == old_knots[v] && ts.point(VertexId(v)) == before->point(VertexId(v)) &&
+      const bool same = in_new && in_old && knots[v] == old_knots[v] &&
+                        ts.point(VertexId(v)) == before->point(VertexId(v)) &&
                         ts.weight(VertexId(v)) == before->weight(VertexId(v));
       if (same || (!in_new && !in_old)) continue;
       if (in_new) mark_support(knots[v]);
@@ -197,12 +246,14 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
         if (reuse[e] != -1) continue;
         const ParamBox& b = boxes_[e];
         const std::int64_t old = previous->find({0.5 * (b.s0 + b.s1), 0.5 * (b.t0 + b.t1)});
-        reuse[e] = (old >= 0 && previous->boxes_[old].s0 == b.s0 && previous->boxes_[old].s1 == b.s1 &&
-                    previous->boxes_[old].t0 == b.t0 && previous->boxes_[old].t1 == b.t1)
-                       ? static_cast<std::int32_t>(old)
-                       : -2;
+        reuse[e] =
+            (old >= 0 && previous->boxes_[old].s0 == b.s0 && previous->boxes_[old].s1 == b.s1 &&
+             previous->boxes_[old].t0 == b.t0 && previous->boxes_[old].t1 == b.t1)
+                ? static_cast<std::int32_t>(old)
+                : -2;
       }
     rows_ = previous->rows_;  // reused terms keep their row indices
+    dense_ = previous->dense_;
   }
 
   // Terms: each function on each element of its support, as a pair of 1-D rows. Two passes over
@@ -243,7 +294,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     std::uint32_t row;
   };
   std::vector<SpanRow> srows, trows;
-  auto row_for = [&](std::vector<SpanRow>& cache, const std::array<double, 5>& k, double a, double b) {
+  auto row_for = [&](std::vector<SpanRow>& cache, const std::array<double, 5>& k, double a,
+                     double b) {
     for (const SpanRow& r : cache)
       if (r.a == a && r.b == b) return r.row;
     const std::uint32_t r = table.get(k, a, b);
@@ -260,7 +312,16 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       support_[sfill++] = e;
       if (reuse[e] >= 0) return;  // copied below
       const ParamBox& b = boxes_[e];
-      term_rows_[fill[e]] = {row_for(srows, k.s, b.s0, b.s1), row_for(trows, k.t, b.t0, b.t1)};
+      const Rows r{row_for(srows, k.s, b.s0, b.s1), row_for(trows, k.t, b.t0, b.t1)};
+      if (options_.dense_operators) {
+        std::array<double, 16> c;
+        for (int jj = 0; jj < 4; ++jj)
+          for (int ii = 0; ii < 4; ++ii) c[ii + 4 * jj] = rows_[r.s][ii] * rows_[r.t][jj];
+        term_rows_[fill[e]] = {static_cast<std::uint32_t>(dense_.size()), kDense};
+        dense_.push_back(c);
+      } else {
+        term_rows_[fill[e]] = r;
+      }
       term_vertex_[fill[e]++] = static_cast<std::uint32_t>(v);
     });
   }
@@ -273,9 +334,12 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     const std::size_t o = static_cast<std::size_t>(reuse[e]);
     const std::uint32_t ob = previous->term_begin_[o], oe = previous->term_begin_[o + 1];
     if (oe - ob != term_begin_[e + 1] - term_begin_[e])
-      throw InvalidModel("rebuild: element functions differ although no changed function touches it");
-    std::copy(previous->term_vertex_.begin() + ob, previous->term_vertex_.begin() + oe, term_vertex_.begin() + term_begin_[e]);
-    std::copy(previous->term_rows_.begin() + ob, previous->term_rows_.begin() + oe, term_rows_.begin() + term_begin_[e]);
+      throw InvalidModel(
+          "rebuild: element functions differ although no changed function touches it");
+    std::copy(previous->term_vertex_.begin() + ob, previous->term_vertex_.begin() + oe,
+              term_vertex_.begin() + term_begin_[e]);
+    std::copy(previous->term_rows_.begin() + ob, previous->term_rows_.begin() + oe,
+              term_rows_.begin() + term_begin_[e]);
   }
   parallel_for(boxes_.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t e = begin; e < end; ++e) {
@@ -297,6 +361,12 @@ void BezierMesh::compute_patch(std::size_t e, const TSpline& ts) {
     const VertexId v(term_vertex_[k]);
     unit_weights = unit_weights && ts.weight(v) == 1.0;
     const HPoint P = ts.hpoint(v);
+    if (term_rows_[k].t == kDense) {
+      const auto& c = dense_[term_rows_[k].s];
+      for (int b = 0; b < 16; ++b)
+        if (c[b] != 0) q[b] += P * c[b];
+      continue;
+    }
     const auto& rs = rows_[term_rows_[k].s];
     const auto& rt = rows_[term_rows_[k].t];
     for (int j = 0; j < 4; ++j) {
@@ -310,7 +380,8 @@ void BezierMesh::compute_patch(std::size_t e, const TSpline& ts) {
   // A standard T-spline with unit weights has Bezier weights 1 up to the rounding of the operator
   // sums: make them exactly 1, so the patch is evaluated (and exported) as a polynomial.
   bool poly = unit_weights;
-  for (const HPoint& h : q) poly = poly && std::abs(h.w - 1.0) <= 64 * std::numeric_limits<double>::epsilon();
+  for (const HPoint& h : q)
+    poly = poly && std::abs(h.w - 1.0) <= 64 * std::numeric_limits<double>::epsilon();
   if (poly)
     for (HPoint& h : q) h.w = 1.0;
   polynomial_[e] = poly ? 1 : 0;
@@ -326,10 +397,12 @@ std::size_t BezierMesh::update_all(const TSpline& ts) {
 std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexId> moved) {
   if (ts.n_control_points() != n_vertices_)
     throw InvalidInput("update_points: the surface has " + std::to_string(ts.n_control_points()) +
-                       " control points but the Bezier mesh was built for " + std::to_string(n_vertices_));
+                       " control points but the Bezier mesh was built for " +
+                       std::to_string(n_vertices_));
   std::vector<std::uint32_t> dirty;
   for (VertexId v : moved) {
-    if (!v.is_valid() || v.idx() >= n_vertices_) throw InvalidInput("update_points: no vertex " + std::to_string(v.idx()));
+    if (!v.is_valid() || v.idx() >= n_vertices_)
+      throw InvalidInput("update_points: no vertex " + std::to_string(v.idx()));
     auto sup = support(v);
     dirty.insert(dirty.end(), sup.begin(), sup.end());
   }
@@ -340,10 +413,13 @@ std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexI
 }
 
 std::int64_t BezierMesh::find(Param p) const {
-  if (!(p.s >= bounds_.s0 && p.s <= bounds_.s1 && p.t >= bounds_.t0 && p.t <= bounds_.t1)) return -1;
+  if (!(p.s >= bounds_.s0 && p.s <= bounds_.s1 && p.t >= bounds_.t0 && p.t <= bounds_.t1))
+    return -1;
   const int ci = static_cast<int>(s_lines_.size()) - 1;
   const int i = s_locate_.span(p.s), j = t_locate_.span(p.t);
-  auto at = [&](int x, int y) { return cell_element_[static_cast<std::size_t>(x) + static_cast<std::size_t>(ci) * y]; };
+  auto at = [&](int x, int y) {
+    return cell_element_[static_cast<std::size_t>(x) + static_cast<std::size_t>(ci) * y];
+  };
   std::int32_t e = at(i, j);
   // On a line with nothing above (upper edge of an L-shaped domain), take the cell below.
   if (e < 0 && i > 0 && p.s == s_lines_[i]) e = at(i - 1, j);
@@ -357,20 +433,54 @@ std::span<const std::uint32_t> BezierMesh::functions(std::size_t e) const {
 }
 
 std::span<const std::uint32_t> BezierMesh::support(VertexId v) const {
-  return {support_.data() + support_begin_[v.idx()], support_begin_[v.idx() + 1] - support_begin_[v.idx()]};
+  return {support_.data() + support_begin_[v.idx()],
+          support_begin_[v.idx() + 1] - support_begin_[v.idx()]};
 }
 
 std::vector<std::array<double, 16>> BezierMesh::operator_rows(std::size_t e) const {
   std::vector<std::array<double, 16>> out;
   for (std::uint32_t k = term_begin_[e]; k < term_begin_[e + 1]; ++k) {
+    if (term_rows_[k].t == kDense) {
+      out.push_back(dense_[term_rows_[k].s]);
+      continue;
+    }
     std::array<double, 16> r;
     for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i) r[i + 4 * j] = rows_[term_rows_[k].s][i] * rows_[term_rows_[k].t][j];
+      for (int i = 0; i < 4; ++i)
+        r[i + 4 * j] = rows_[term_rows_[k].s][i] * rows_[term_rows_[k].t][j];
     out.push_back(r);
   }
   return out;
 }
 
-ExtractStats BezierMesh::stats() const { return {boxes_.size(), term_vertex_.size(), rows_.size()}; }
+ExtractStats BezierMesh::stats() const {
+  return {boxes_.size(), term_vertex_.size(), rows_.size(), dense_.size()};
+}
+
+OperatorKind BezierMesh::operator_kind(std::size_t e) const {
+  const std::uint32_t k = term_begin_[e];
+  return k < term_begin_[e + 1] && term_rows_[k].t == kDense ? OperatorKind::kDense
+                                                             : OperatorKind::kRows;
+}
+
+std::optional<SurfaceLocation> BezierMesh::locate(Param p) const {
+  const std::int64_t e = find(p);
+  if (e < 0) return std::nullopt;
+  const ParamBox& b = boxes_[static_cast<std::size_t>(e)];
+  return SurfaceLocation{static_cast<std::uint32_t>(e), (p.s - b.s0) / b.width(),
+                         (p.t - b.t0) / b.height()};
+}
+
+bool BezierMesh::is_boundary_side(std::size_t e, int k) const {
+  // Just beyond the side's middle, by a hair of the domain's size.
+  const ParamBox& b = boxes_[e];
+  const double eps = 1e-9 * std::max(bounds_.width(), bounds_.height());
+  const double sm = 0.5 * (b.s0 + b.s1), tm = 0.5 * (b.t0 + b.t1);
+  const Param beyond = k == 0   ? Param{sm, b.t0 - eps}
+                       : k == 1 ? Param{b.s1 + eps, tm}
+                       : k == 2 ? Param{sm, b.t1 + eps}
+                                : Param{b.s0 - eps, tm};
+  return find(beyond) < 0;
+}
 
 }  // namespace loftsman

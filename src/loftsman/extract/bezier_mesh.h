@@ -10,12 +10,21 @@
 /// The homogeneous Bezier points are Q^w_e = C_e^T P^w; the patch is always divided by its weight
 /// sum, so non-standard T-splines come out as the rational patches they are (algorithms.md 3.4).
 ///
+/// Every element is keyed by where it lies without a global chart: its T-mesh face and its
+/// rectangle in the face's frame (knots/face_frames.h), and it stores its operator in one of two
+/// forms, chosen per element: the pair of 1-D Bernstein rows of each function (a tensor-product
+/// function restricted to a rectangle, the usual case and 8 numbers a term), or a dense 16-entry
+/// row (what the star-point layer produces, where the functions are not products). A surface
+/// location is (element, u, v) with (u, v) in [0, 1]^2 of the element's patch (SurfaceLocation);
+/// the global (s, t) chart is a thin layer on top where one exists (find, locate, box).
+///
 /// Built once per topology. Moving control points re-applies the stored operators to the patches
 /// in the moved points' supports only (update_points). Reads are const and thread-safe; updates
 /// must not run concurrently with reads.
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -27,12 +36,45 @@ namespace loftsman {
 /// The homogeneous bicubic Bezier points of one element, index i + 4 j (i along s).
 using BezierPatch = std::array<HPoint, 16>;
 
-/// A view of one element: its parameter rectangle and its patch.
+/// Where an element lies on the T-mesh: its face, its rectangle in the face's frame, and the
+/// face-frame direction of its patch's u axis (index i; the v axis is a quarter turn on).
+struct ElementFrame {
+  FaceId face;
+  FaceRect local;
+  LocalDir u_dir = 0;
+};
+
+/// A point of the surface named without a global chart (OpenSubdiv Bfr style): an element and
+/// the coordinates (u, v) in [0, 1]^2 of its patch.
+struct SurfaceLocation {
+  std::uint32_t element = 0;
+  double u = 0, v = 0;
+  constexpr SurfaceLocation() = default;
+  // All three always: {s, t} then cannot be mistaken for a location.
+  constexpr SurfaceLocation(std::uint32_t e, double u_, double v_) : element(e), u(u_), v(v_) {}
+};
+
+/// How an element stores its operator.
+enum class OperatorKind : std::uint8_t {
+  kRows,   ///< per function, a pair of 1-D Bernstein rows (the operator is their Kronecker product)
+  kDense,  ///< per function, its 16 Bernstein coefficients
+};
+
+/// A view of one element: where it lies and its patch.
 struct BezierElement {
-  const ParamBox& box;
+  const ParamBox& box;  ///< its rectangle in the global chart (the chart layer only)
   const BezierPatch& patch;
   /// All Bezier weights are 1 (a standard T-spline with unit weights): no division needed.
   bool polynomial;
+  const ElementFrame& frame;
+  /// The knot lengths of the patch's u and v sides: d/d(knot) = d/du / du.
+  double du, dv;
+};
+
+struct ExtractOptions {
+  /// Store every element's operator dense (OperatorKind::kDense) instead of as 1-D rows: the
+  /// path star-point elements take, here for every element (the same patches, more memory).
+  bool dense_operators = false;
 };
 
 /// Finds the knot span of a value in sorted knot lines in O(1) on average: a uniform bucket table
@@ -64,7 +106,8 @@ class SpanLocator {
   }
 
  private:
-  std::vector<double> lines_;  // own copy: the locator stays valid when its owner is copied or moved
+  std::vector<double>
+      lines_;  // own copy: the locator stays valid when its owner is copied or moved
   std::vector<int> first_;
   double lo_ = 0, inv_width_ = 0;
   int n_buckets_ = 1, n_spans_ = 1;
@@ -74,18 +117,20 @@ struct ExtractStats {
   std::size_t elements = 0;
   std::size_t operator_terms = 0;  ///< (function, element) pairs stored
   std::size_t distinct_rows = 0;   ///< 1-D Bernstein rows after de-duplication
+  std::size_t dense_rows = 0;      ///< dense (16-coefficient) operator rows
 };
 
 class BezierMesh {
  public:
   /// \throw InvalidModel as DirectEvaluator: invalid surfaces and star points are refused.
-  explicit BezierMesh(const TSpline& ts);
+  explicit BezierMesh(const TSpline& ts, const ExtractOptions& options = {});
 
   /// After an edit of topology or knot intervals: the Bezier mesh of `edited`, keeping from
   /// `previous` (the mesh of `before`) the operator and patch of every element whose rectangle is
   /// unchanged and on which no function the edit touched (knots, control point, weight, added or
   /// removed) is nonzero, before or after. \pre vertex ids are stable across the edit (ids of
   /// `before` that survive keep their meaning). n_rebuilt() counts the elements recomputed.
+  /// The options are the previous mesh's.
   BezierMesh(const TSpline& edited, const BezierMesh& previous, const TSpline& before);
 
   /// Elements whose operator and patch the last construction computed (all, unless rebuilt
@@ -93,7 +138,14 @@ class BezierMesh {
   std::size_t n_rebuilt() const { return n_rebuilt_; }
 
   std::size_t n_elements() const { return boxes_.size(); }
-  BezierElement element(std::size_t e) const { return {boxes_[e], patches_[e], polynomial_[e] != 0}; }
+  BezierElement element(std::size_t e) const {
+    return {boxes_[e],  patches_[e],       polynomial_[e] != 0,
+            frames_[e], boxes_[e].width(), boxes_[e].height()};
+  }
+  OperatorKind operator_kind(std::size_t e) const;
+  /// True if side k of element e (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0, counter-clockwise) lies
+  /// on the boundary of the surface's domain: no element lies beyond its middle.
+  bool is_boundary_side(std::size_t e, int k) const;
   std::span<const ParamBox> boxes() const { return boxes_; }
   ParamBox bounds() const { return bounds_; }
   ExtractStats stats() const;
@@ -101,6 +153,13 @@ class BezierMesh {
   /// The element containing (s, t), -1 if outside the domain. On a line shared by two elements the
   /// one above is taken, except on the domain's upper edges.
   std::int64_t find(Param p) const;
+  /// The same as a surface location; nullopt outside the domain.
+  std::optional<SurfaceLocation> locate(Param p) const;
+  /// The chart parameter of a location.
+  Param chart_param(const SurfaceLocation& l) const {
+    const ParamBox& b = boxes_[l.element];
+    return {b.s0 + l.u * b.width(), b.t0 + l.v * b.height()};
+  }
 
   /// The grid of all knot-line values (s and t) the elements are made of: every element is a union
   /// of its cells, cell (i, j) = [s_lines[i], s_lines[i+1]] x [t_lines[j], t_lines[j+1]].
@@ -116,7 +175,7 @@ class BezierMesh {
   /// The control points (vertices) whose blending functions are nonzero on element e.
   std::span<const std::uint32_t> functions(std::size_t e) const;
   /// The extraction operator of element e: row a is the 16 Bernstein coefficients of function
-  /// functions(e)[a]. Formed on request from the stored 1-D rows.
+  /// functions(e)[a]. Formed on request from the stored 1-D rows, or the stored dense rows.
   std::vector<std::array<double, 16>> operator_rows(std::size_t e) const;
   /// The elements on which vertex v's blending function is nonzero.
   std::span<const std::uint32_t> support(VertexId v) const;
@@ -130,8 +189,9 @@ class BezierMesh {
 
  private:
   struct Rows {
-    std::uint32_t s, t;  // indices into rows_
+    std::uint32_t s, t;  // indices into rows_; t == kDense: s indexes dense_
   };
+  static constexpr std::uint32_t kDense = UINT32_MAX;
   void build(const TSpline& ts, const BezierMesh* previous, const TSpline* before);
   void compute_patch(std::size_t e, const TSpline& ts);
 
@@ -141,14 +201,17 @@ class BezierMesh {
   BigVector<ParamBox> boxes_;
   BigVector<BezierPatch> patches_;
   BigVector<char> polynomial_;
-  BigVector<std::uint32_t> term_begin_;  // CSR: terms of element e
+  BigVector<std::uint32_t> term_begin_;   // CSR: terms of element e
   BigVector<std::uint32_t> term_vertex_;  // the function (vertex) of each term
   BigVector<Rows> term_rows_;             // its two 1-D rows
   std::vector<std::array<double, 4>> rows_;
+  std::vector<std::array<double, 16>> dense_;  // dense operator rows (OperatorKind::kDense)
+  BigVector<ElementFrame> frames_;
+  ExtractOptions options_;
   BigVector<std::uint32_t> support_begin_, support_;  // CSR: elements of vertex v
-  std::vector<double> s_lines_, t_lines_;                // the cell grid
+  std::vector<double> s_lines_, t_lines_;             // the cell grid
   SpanLocator s_locate_, t_locate_;
-  BigVector<std::int32_t> cell_element_;               // element of each cell, -1 outside
+  BigVector<std::int32_t> cell_element_;  // element of each cell, -1 outside
   ParamBox bounds_;
   std::size_t n_vertices_ = 0;
   std::size_t n_rebuilt_ = 0;

@@ -22,27 +22,16 @@ void curve_jet(const std::array<HPoint, 4>& c, double u, HPoint& a, HPoint& da) 
   }
 }
 
-// The four sides of an element as curves, counter-clockwise in (s, t): t = t0 (+s), s = s1 (+t),
-// t = t1 (-s), s = s0 (-t); with the parameter point just outside each side's middle.
-struct Side {
-  std::array<HPoint, 4> curve;
-  Param outside;
-};
-std::array<Side, 4> element_sides(const BezierElement& el, double eps) {
-  const BezierPatch& q = el.patch;
-  const ParamBox& b = el.box;
-  const double sm = 0.5 * (b.s0 + b.s1), tm = 0.5 * (b.t0 + b.t1);
-  std::array<Side, 4> out;
+// The four sides of an element's patch as curves, counter-clockwise in its (u, v): v = 0 (+u),
+// u = 1 (+v), v = 1 (-u), u = 0 (-v), as BezierMesh::is_boundary_side numbers them.
+std::array<std::array<HPoint, 4>, 4> element_sides(const BezierPatch& q) {
+  std::array<std::array<HPoint, 4>, 4> out;
   for (std::size_t k = 0; k < 4; ++k) {
-    out[0].curve[k] = q[k];
-    out[1].curve[k] = q[3 + 4 * k];
-    out[2].curve[k] = q[15 - k];
-    out[3].curve[k] = q[4 * (3 - k)];
+    out[0][k] = q[k];
+    out[1][k] = q[3 + 4 * k];
+    out[2][k] = q[15 - k];
+    out[3][k] = q[4 * (3 - k)];
   }
-  out[0].outside = {sm, b.t0 - eps};
-  out[1].outside = {b.s1 + eps, tm};
-  out[2].outside = {sm, b.t1 + eps};
-  out[3].outside = {b.s0 - eps, tm};
   return out;
 }
 
@@ -143,7 +132,7 @@ HullModel::HullModel(std::vector<BezierMesh> meshes, bool symmetric,
 
 void HullModel::find_open_edges() {
   // Every element side on the domain boundary of its surface, oriented counter-clockwise in
-  // (s, t) and reversed where ds x dt points into the hull.
+  // the patch's (u, v) and reversed where du x dv points into the hull.
   struct Candidate {
     OpenEdge edge;
     Point3 lo, hi;  // box of the control points
@@ -151,24 +140,24 @@ void HullModel::find_open_edges() {
   std::vector<Candidate> sides;
   for (std::size_t i = 0; i < meshes_.size(); ++i) {
     const BezierMesh& m = meshes_[i];
-    const ParamBox db = m.bounds();
-    const double eps = 1e-9 * std::max(db.width(), db.height());
-    for (std::size_t e = 0; e < m.n_elements(); ++e)
-      for (Side& sd : element_sides(m.element(e), eps)) {
-        if (m.find(sd.outside) >= 0 && db.contains(sd.outside)) continue;  // interior side
+    for (std::size_t e = 0; e < m.n_elements(); ++e) {
+      const auto curves = element_sides(m.element(e).patch);
+      for (int k = 0; k < 4; ++k) {
+        if (!m.is_boundary_side(e, k)) continue;
         Candidate c;
         c.edge.surface = i;
-        c.edge.curve = sd.curve;
+        c.edge.curve = curves[static_cast<std::size_t>(k)];
         if (sign_[i] < 0) std::reverse(c.edge.curve.begin(), c.edge.curve.end());
         c.lo = {1e300, 1e300, 1e300};
         c.hi = {-1e300, -1e300, -1e300};
         for (const HPoint& h : c.edge.curve)
-          for (std::size_t k = 0; k < 3; ++k) {
-            c.lo[k] = std::min(c.lo[k], h.project()[k]);
-            c.hi[k] = std::max(c.hi[k], h.project()[k]);
+          for (std::size_t x = 0; x < 3; ++x) {
+            c.lo[x] = std::min(c.lo[x], h.project()[x]);
+            c.hi[x] = std::max(c.hi[x], h.project()[x]);
           }
         sides.push_back(c);
       }
+    }
   }
   const double tol = 1e-9 * size();
   for (std::size_t a = 0; a < sides.size(); ++a) {
