@@ -17,6 +17,7 @@
 #include "loftsman/io/mesh_io.h"
 #include "loftsman/io/offsets.h"
 #include "loftsman/ops/loft_stations.h"
+#include "loftsman/ops/simplify.h"
 
 namespace loftsman::cli {
 

@@ -4,8 +4,8 @@
 /// clamped cubic B-spline within a tolerance (ops/curve_fit.h: few control points, each its own
 /// knots), the curves are lofted exactly into a T-spline whose rows keep those knots (ops/loft.h,
 /// Sederberg & Sederberg 2010). Optionally the approximate loft: every offset point fitted again
-/// within a second tolerance by one C2 T-spline on the exact loft's parameterization (ops/fit.h
-/// fit_points: least squares, parameter correction, local refinement where points are off),
+/// within a second tolerance by one C2 T-spline on the exact loft's parameterization
+/// (ops/fit_points.h: least squares, parameter correction, local refinement where points are off),
 /// kept when it has fewer control points than the exact loft. It holds the exact loft's end
 /// stations exactly and its keel and sheer lines (the sides through every station's end point)
 /// within its tolerance (PointFitOptions::hold_boundary), so separately lofted parts keep their
@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "loftsman/ops/curve_fit.h"
-#include "loftsman/ops/fit.h"
+#include "loftsman/ops/fit_points.h"
 #include "loftsman/ops/loft.h"
 
 namespace loftsman {
