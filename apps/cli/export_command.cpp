@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "loftsman/core/errors.h"
 #include "loftsman/extract/bezier_mesh.h"
-#include "loftsman/io/cad_exchange.h"
+#include "loftsman/io_occt/cad_exchange.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/knots/validate.h"
 #include "loftsman/io/mesh_io.h"

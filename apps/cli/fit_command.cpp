@@ -14,11 +14,11 @@
 #include "commands.h"
 #include "loftsman/core/format.h"
 #include "loftsman/hull/hydrostatics.h"
-#include "loftsman/io/cad_exchange.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/io/mesh_io.h"
-#include "loftsman/io/mesh_read.h"
 #include "loftsman/io/offsets.h"
+#include "loftsman/io_occt/cad_exchange.h"
+#include "loftsman/io_occt/mesh_read.h"
 #include "loftsman/ops/fit.h"
 
 namespace loftsman::cli {

@@ -25,7 +25,7 @@
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/extract/nurbs.h"
-#include "loftsman/io/cad_exchange.h"
+#include "loftsman/io_occt/cad_exchange.h"
 #include "loftsman/knots/builders.h"
 #include "loftsman/knots/validate.h"
 #include "support/meshes.h"

@@ -31,7 +31,7 @@
 #include "io_occt/occt_read_back.h"
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
-#include "loftsman/io/cad_exchange.h"
+#include "loftsman/io_occt/cad_exchange.h"
 #include "loftsman/io/model.h"
 #include "loftsman/knots/validate.h"
 

@@ -1,7 +1,7 @@
-// Triangle-mesh input for fitting (io/mesh_read.h): the vertices of STL and OBJ files written by
-// Loftsman's own exporter come back through OpenCASCADE's readers.
+// Triangle-mesh input for fitting (io_occt/mesh_read.h): the vertices of STL and OBJ files written
+// by Loftsman's own exporter come back through OpenCASCADE's readers.
 
-#include "loftsman/io/mesh_read.h"
+#include "loftsman/io_occt/mesh_read.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -43,7 +43,7 @@ struct PointFitOptions {
   /// sides are right (an exact loft's end stations, a part's seams).
   std::array<double, 4> hold_boundary{-1, -1, -1, -1};
   /// Indices of the points on the target's own boundary (a triangle mesh's outline,
-  /// io/mesh_read.h boundary_vertices): kept as the fit's sides. Each goes to the side of the
+  /// io_occt/mesh_read.h boundary_vertices): kept as the fit's sides. Each goes to the side of the
   /// base's domain its foot point is nearest (none if farther than 5 % of the domain: a hole),
   /// each corner to the point nearest it, and each side's points are fitted by a curve within the
   /// tolerance (ops/curve_fit.h, corners exact), which the fit then holds (a collapsed side, all

@@ -1,4 +1,4 @@
-#include "loftsman/io/cad_exchange.h"
+#include "loftsman/io_occt/cad_exchange.h"
 
 // OpenCASCADE is confined to this file (formats.md). Its data-exchange settings are process-wide
 // (Interface_Static), so every export and import holds one lock and restores what it changed.

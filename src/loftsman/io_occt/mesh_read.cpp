@@ -1,4 +1,4 @@
-#include "loftsman/io/mesh_read.h"
+#include "loftsman/io_occt/mesh_read.h"
 
 #include <Poly_Triangulation.hxx>
 #include <RWObj.hxx>
