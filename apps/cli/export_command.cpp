@@ -6,10 +6,11 @@
 #include "commands.h"
 #include "loftsman/core/errors.h"
 #include "loftsman/extract/bezier_mesh.h"
-#include "loftsman/io_occt/cad_exchange.h"
 #include "loftsman/io/json_io.h"
-#include "loftsman/knots/validate.h"
 #include "loftsman/io/mesh_io.h"
+#include "loftsman/io_occt/cad_export.h"
+#include "loftsman/io_occt/cad_import.h"
+#include "loftsman/knots/validate.h"
 
 namespace loftsman::cli {
 namespace {
@@ -48,8 +49,8 @@ std::string export_surfaces(const Model& model, const std::vector<const NamedSur
     for (const NamedSurface* ns : surfaces) sub.surfaces.push_back(*ns);
     const CadExportReport r = export_cad(sub, out);
     os << "wrote " << out.string() << ": " << r.faces << " NURBS face(s), " << r.control_points
-       << " control points, " << r.shells << " sewn shell(s), " << r.free_edges << " free edges, units "
-       << model.units << " (exact conversion)\n";
+       << " control points, " << r.shells << " sewn shell(s), " << r.free_edges
+       << " free edges, units " << model.units << " (exact conversion)\n";
     return os.str();
   }
   MeshFormat format;
@@ -65,13 +66,15 @@ std::string export_surfaces(const Model& model, const std::vector<const NamedSur
   std::size_t tris = 0, verts = 0;
   for (const NamedSurface* ns : surfaces) {
     const BezierMesh bm(ns->surface);
-    meshes.push_back({ns->name, tessellate(bm, {.chordal_tolerance = tol, .curvature = format == MeshFormat::kPly})});
+    meshes.push_back({ns->name, tessellate(bm, {.chordal_tolerance = tol,
+                                                .curvature = format == MeshFormat::kPly})});
     tris += meshes.back().mesh.triangles.size();
     verts += meshes.back().mesh.positions.size();
   }
   write_mesh(meshes, model.units, out, format);
-  os << "wrote " << out.string() << ": " << tris << " triangles, " << verts << " vertices, chordal tolerance " << tol
-     << " " << model.units << (format == MeshFormat::kGlb ? " (glTF: metres, +Y up)" : "") << "\n";
+  os << "wrote " << out.string() << ": " << tris << " triangles, " << verts
+     << " vertices, chordal tolerance " << tol << " " << model.units
+     << (format == MeshFormat::kGlb ? " (glTF: metres, +Y up)" : "") << "\n";
   return os.str();
 }
 
@@ -80,7 +83,9 @@ int run_export(const ExportOptions& o) {
   const auto surfaces = select_surfaces(model, o.surface, o.model);
   for (const NamedSurface* ns : surfaces) {
     const auto v = validate(ns->surface);
-    if (!is_valid(v)) throw CliError(o.model, "surface '" + ns->name + "' is invalid; run 'loftsman validate " + o.model + "'");
+    if (!is_valid(v))
+      throw CliError(o.model, "surface '" + ns->name + "' is invalid; run 'loftsman validate " +
+                                  o.model + "'");
   }
   if (o.tolerance && !(*o.tolerance > 0)) throw CliError(o.model, "--tolerance must be positive");
   std::cout << export_surfaces(model, surfaces, o.output, o.tolerance);
@@ -90,14 +95,16 @@ int run_export(const ExportOptions& o) {
 int run_import(const ImportOptions& o) {
   CadImportReport report;
   const Model model = import_cad(o.input, &report);
-  for (const std::string& w : report.warnings) std::cerr << "loftsman: warning: " << o.input << ": " << w << "\n";
+  for (const std::string& w : report.warnings)
+    std::cerr << "loftsman: warning: " << o.input << ": " << w << "\n";
   write_model(model, o.output);
   std::cout << "read " << o.input << ": " << report.faces << " face(s), " << report.control_points
             << " control points, units " << report.units << "\n";
   for (std::size_t i = 0; i < report.face_info.size(); ++i) {
     const CadFaceInfo& f = report.face_info[i];
-    std::cout << "  face_" << i + 1 << ": " << f.surface_type << ", degree " << f.u_degree << " x " << f.v_degree
-              << ", " << f.nu << " x " << f.nv << " control points" << (f.rational ? ", rational" : "")
+    std::cout << "  face_" << i + 1 << ": " << f.surface_type << ", degree " << f.u_degree << " x "
+              << f.v_degree << ", " << f.nu << " x " << f.nv << " control points"
+              << (f.rational ? ", rational" : "")
               << (f.trimmed ? ", trimmed (imported untrimmed)" : "") << "\n";
   }
   std::cout << "wrote " << o.output << "\n";

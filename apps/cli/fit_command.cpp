@@ -17,7 +17,7 @@
 #include "loftsman/io/json_io.h"
 #include "loftsman/io/mesh_io.h"
 #include "loftsman/io/offsets.h"
-#include "loftsman/io_occt/cad_exchange.h"
+#include "loftsman/io_occt/cad_import.h"
 #include "loftsman/io_occt/mesh_read.h"
 #include "loftsman/ops/fit.h"
 

@@ -2,7 +2,10 @@
 // with OpenCASCADE: the surface lies on the read-back faces, the declared unit is the model's,
 // and the sewn shells have free edges only where the T-spline has a boundary.
 
+#include "loftsman/io_occt/cad_export.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -10,8 +13,6 @@
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Vertex.hxx>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,7 +26,7 @@
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/extract/nurbs.h"
-#include "loftsman/io_occt/cad_exchange.h"
+#include "loftsman/io_occt/cad_import.h"
 #include "loftsman/knots/builders.h"
 #include "loftsman/knots/validate.h"
 #include "support/meshes.h"
@@ -55,7 +56,8 @@ TSpline t_junction_sheet(double offset = 0.0) {
     for (int j = from; j < to; ++j) L.s_lines.push_back({i, j, j + 1});
   }
   for (int j = 0; j < nj; ++j)
-    for (int i = (j == 4 ? 2 : 0); i + 1 < ni; ++i) L.t_lines.push_back({j, i, i + 1});  // T at (2, 4)
+    for (int i = (j == 4 ? 2 : 0); i + 1 < ni; ++i)
+      L.t_lines.push_back({j, i, i + 1});  // T at (2, 4)
   std::vector<std::array<int, 2>> ij;
   FaceList fl = face_list_from_index_lines(L, &ij);
   fl.weights.assign(fl.points.size(), 1.0);
@@ -81,7 +83,8 @@ int count_t_junctions(const TSpline& ts) {
 double model_size(const TSpline& ts) {
   Point3 lo = ts.points()[0], hi = lo;
   for (const Point3& p : ts.points())
-    for (std::size_t c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+    for (std::size_t c = 0; c < 3; ++c)
+      lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
   return distance(lo, hi);
 }
 
@@ -92,17 +95,24 @@ std::vector<Param> sample_params(const ParamBox& b, int n_grid, int n_random, un
       out.push_back({b.s0 + b.width() * a / n_grid, b.t0 + b.height() * c / n_grid});
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
-  for (int k = 0; k < n_random; ++k) out.push_back({b.s0 + b.width() * u(rng), b.t0 + b.height() * u(rng)});
+  for (int k = 0; k < n_random; ++k)
+    out.push_back({b.s0 + b.width() * u(rng), b.t0 + b.height() * u(rng)});
   return out;
 }
 
-double mm_per(const std::string& unit) { return unit == "m" ? 1000.0 : 1.0; }
-const char* occt_unit(const std::string& unit) { return unit == "m" ? "M" : "MM"; }
+double mm_per(const std::string& unit) {
+  return unit == "m" ? 1000.0 : 1.0;
+}
+const char* occt_unit(const std::string& unit) {
+  return unit == "m" ? "M" : "MM";
+}
 
 struct ExportCase {
   std::string ext, unit;
 };
-void PrintTo(const ExportCase& c, std::ostream* os) { *os << c.ext << " in " << c.unit; }
+void PrintTo(const ExportCase& c, std::ostream* os) {
+  *os << c.ext << " in " << c.unit;
+}
 
 class ExportRoundTrip : public ::testing::TestWithParam<ExportCase> {};
 
@@ -175,14 +185,15 @@ TEST_P(ExportRoundTrip, SurfaceLiesOnReadBackFacesInTheDeclaredUnit) {
   const testing::ReadBack mm = testing::read_back(file, "MM");
   const Point3 corner = ev.point({ev.bounds().s1, ev.bounds().t1});  // far from the origin
   ASSERT_GT(norm(corner.as_vec()), 0.5 * size);
-  const Point3 corner_mm{corner.x * mm_per(c.unit), corner.y * mm_per(c.unit), corner.z * mm_per(c.unit)};
+  const Point3 corner_mm{corner.x * mm_per(c.unit), corner.y * mm_per(c.unit),
+                         corner.z * mm_per(c.unit)};
   double nearest = std::numeric_limits<double>::infinity();
   for (TopExp_Explorer ex(mm.shape, TopAbs_VERTEX); ex.More(); ex.Next()) {
     const gp_Pnt v = BRep_Tool::Pnt(TopoDS::Vertex(ex.Current()));
     nearest = std::min(nearest, distance(corner_mm, Point3(v.X(), v.Y(), v.Z())));
   }
-  EXPECT_LE(nearest, 1e-9 * size * mm_per(c.unit)) << "corner " << corner_mm.x << " " << corner_mm.y << " "
-                                                     << corner_mm.z;
+  EXPECT_LE(nearest, 1e-9 * size * mm_per(c.unit))
+      << "corner " << corner_mm.x << " " << corner_mm.y << " " << corner_mm.z;
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, ExportRoundTrip,
@@ -263,7 +274,8 @@ NurbsPatch bezier(double u0, double x0, double gap = 0.0) {
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
       const double x = x0 + i / 3.0;
-      p.points.push_back({x + (i == 0 ? gap : 0.0), j / 3.0, 0.3 * std::sin(2.0 * x) * (j == 1 || j == 2 ? 1 : 0.5)});
+      p.points.push_back({x + (i == 0 ? gap : 0.0), j / 3.0,
+                          0.3 * std::sin(2.0 * x) * (j == 1 || j == 2 ? 1 : 0.5)});
     }
   p.weights.assign(16, 1.0);
   p.domain = {u0, u0 + 1, 0, 1};
@@ -373,7 +385,8 @@ TEST(CadExportLShape, TwoPatchesSewIntoOneWatertightShell) {
   Model m;
   m.units = "m";
   m.surfaces.push_back({"L", tspline_from_face_list(fl)});
-  const auto dir = std::filesystem::temp_directory_path() / ("loftsman_lshape_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("loftsman_lshape_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   for (const char* name : {"L.igs", "L.step"}) {
     const CadExportReport r = export_cad(m, dir / name);

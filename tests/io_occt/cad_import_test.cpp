@@ -1,7 +1,10 @@
 // Import of IGES and STEP B-spline faces as exact T-splines with the faces' own (u, v):
 // the Series 60 hull (FreeCAD's example, 3 faces, millimetres), analytic faces, and the errors.
 
+#include "loftsman/io_occt/cad_import.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRep_Builder.hxx>
@@ -15,24 +18,22 @@
 #include <TColStd_Array1OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
 #include <TopoDS_Compound.hxx>
-#include <gp_Ax3.hxx>
-#include <gp_Cylinder.hxx>
-#include <gp_Pln.hxx>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <gp_Ax3.hxx>
+#include <gp_Cylinder.hxx>
+#include <gp_Pln.hxx>
 #include <random>
 #include <string>
 
 #include "io_occt/occt_read_back.h"
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
-#include "loftsman/io_occt/cad_exchange.h"
 #include "loftsman/io/model.h"
+#include "loftsman/io_occt/cad_export.h"
 #include "loftsman/knots/validate.h"
 
 namespace loftsman {
@@ -52,13 +53,15 @@ double size_of(const Model& m) {
   Point3 lo = m.surfaces[0].surface.points()[0], hi = lo;
   for (const auto& s : m.surfaces)
     for (const Point3& p : s.surface.points())
-      for (std::size_t c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+      for (std::size_t c = 0; c < 3; ++c)
+        lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
   return distance(lo, hi);
 }
 
 // Max distance between each T-spline and OpenCASCADE's face surface at the same random (u, v)
 // over that surface's bounds, OpenCASCADE reading the file on its own (session unit `unit`).
-double max_deviation(const Model& m, const fs::path& file, const char* unit, int per_face, unsigned seed) {
+double max_deviation(const Model& m, const fs::path& file, const char* unit, int per_face,
+                     unsigned seed) {
   const testing::ReadBack rb = testing::read_back(file, unit);
   EXPECT_EQ(rb.faces.size(), m.surfaces.size());
   std::mt19937 rng(seed);
@@ -113,7 +116,8 @@ TEST_P(Series60, ThreeExactFacesInMillimetres) {
   for (const auto& s : m.surfaces) total += s.surface.n_control_points();
   EXPECT_EQ(rep.control_points, total);
   ASSERT_EQ(rep.warnings.size(), 1u);
-  EXPECT_EQ(rep.warnings[0], "face 3 is trimmed; imported untrimmed (the whole underlying surface)");
+  EXPECT_EQ(rep.warnings[0],
+            "face 3 is trimmed; imported untrimmed (the whole underlying surface)");
   RecordProperty("hull_side_control_points", "972");
   // A model the rest of Loftsman accepts.
   for (const SurfaceReport& r : validate(m)) EXPECT_TRUE(is_valid(r.violations)) << r.surface;
@@ -235,7 +239,8 @@ TEST(CadImport, TrimmedBSplineFaceWarnsAndComesInWhole) {
   knots(2) = 1;
   TColStd_Array1OfInteger mults(1, 2);
   mults(1) = mults(2) = 4;
-  const opencascade::handle<Geom_BSplineSurface> s = new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
+  const opencascade::handle<Geom_BSplineSurface> s =
+      new Geom_BSplineSurface(poles, knots, knots, mults, mults, 3, 3);
   const TopoDS_Face trimmed = BRepBuilderAPI_MakeFace(s, 0.2, 0.7, 0.1, 0.9, 1e-7).Face();
   const TopoDS_Face whole = BRepBuilderAPI_MakeFace(s, 0, 1, 0, 1, 1e-7).Face();
   const testing::ScratchDir dir("trimmed");
@@ -245,7 +250,8 @@ TEST(CadImport, TrimmedBSplineFaceWarnsAndComesInWhole) {
   EXPECT_FALSE(rep.face_info[0].trimmed);
   EXPECT_TRUE(rep.face_info[1].trimmed);
   ASSERT_EQ(rep.warnings.size(), 1u);
-  EXPECT_EQ(rep.warnings[0], "face 2 is trimmed; imported untrimmed (the whole underlying surface)");
+  EXPECT_EQ(rep.warnings[0],
+            "face 2 is trimmed; imported untrimmed (the whole underlying surface)");
   const DirectEvaluator ev(m.surfaces[1].surface);
   EXPECT_EQ(ev.bounds().s0, 0.0);
   EXPECT_EQ(ev.bounds().s1, 1.0);
@@ -263,7 +269,8 @@ TEST(CadImport, DegreeAboveThreeIsRejected) {
   TColStd_Array1OfInteger um(1, 2), vm(1, 2);
   um(1) = um(2) = 6;
   vm(1) = vm(2) = 4;
-  const opencascade::handle<Geom_BSplineSurface> s = new Geom_BSplineSurface(poles, knots, knots, um, vm, 5, 3);
+  const opencascade::handle<Geom_BSplineSurface> s =
+      new Geom_BSplineSurface(poles, knots, knots, um, vm, 5, 3);
   const testing::ScratchDir dir("degree5");
   const fs::path file = write_step(dir / "quintic.step", {BRepBuilderAPI_MakeFace(s, 1e-7).Face()});
   try {
