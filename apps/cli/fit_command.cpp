@@ -16,6 +16,7 @@
 #include "loftsman/hull/hydrostatics.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/io/mesh_io.h"
+#include "loftsman/io/model_hull.h"
 #include "loftsman/io/offsets.h"
 #include "loftsman/io_occt/cad_import.h"
 #include "loftsman/io_occt/mesh_read.h"
@@ -127,9 +128,7 @@ int fit_mesh(const FitCliOptions& o) {
 }
 
 double hull_volume(const Model& m, double draft) {
-  std::vector<TSpline> s;
-  for (const NamedSurface& ns : m.surfaces) s.push_back(ns.surface);
-  const HullModel hull = HullModel::from_tsplines(s, m.symmetry == SymmetryPlane::kXZ);
+  const HullModel hull = model_hull(m);
   HydrostaticsOptions o;
   o.close_planar_openings = true;
   o.closure_tolerance = -1;

@@ -18,6 +18,7 @@
 #include "loftsman/hull/stability.h"
 #include "loftsman/hull/weights.h"
 #include "loftsman/io/atomic_file.h"
+#include "loftsman/io/model_hull.h"
 
 namespace loftsman::cli {
 
@@ -194,12 +195,7 @@ LoadedHull load_hull(const std::string& file) {
         file, std::string("a hull must be whole or a half mirrored in y = 0 (symmetry xz); this "
                           "model's symmetry is ") +
                   to_string(h.model.symmetry));
-  std::vector<TSpline> surfaces;
-  for (const NamedSurface& ns : h.model.surfaces) surfaces.push_back(ns.surface);
-  h.hull = guarded(file, [&] {
-    return std::make_shared<const HullModel>(
-        HullModel::from_tsplines(surfaces, h.model.symmetry == SymmetryPlane::kXZ));
-  });
+  h.hull = guarded(file, [&] { return std::make_shared<const HullModel>(model_hull(h.model)); });
   h.options.length_unit = std::string(h.model.units);
   h.options.metres_per_unit = metres_per(h.model.units);
   h.options.close_planar_openings = true;

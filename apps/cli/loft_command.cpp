@@ -15,6 +15,7 @@
 #include "loftsman/hull/hydrostatics.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/io/mesh_io.h"
+#include "loftsman/io/model_hull.h"
 #include "loftsman/io/offsets.h"
 #include "loftsman/ops/loft_stations.h"
 #include "loftsman/ops/simplify.h"
@@ -82,8 +83,6 @@ int run_offsets(const OffsetsCliOptions& o) {
   }
   m.symmetry = half ? SymmetryPlane::kXZ : SymmetryPlane::kNone;
   if (o.draft) {
-    std::vector<TSpline> s;
-    for (const NamedSurface& ns : m.surfaces) s.push_back(ns.surface);
     HydrostaticsOptions ho;
     ho.close_planar_openings = true;
     // Separately lofted parts meet within the tolerance, not exactly: report the closure error
@@ -92,7 +91,7 @@ int run_offsets(const OffsetsCliOptions& o) {
     ho.length_unit = o.units;
     ho.metres_per_unit = metres_per_unit(o.units);
     const Hydrostatics h = guarded(file, [&] {
-      return hydrostatics(HullModel::from_tsplines(s, half), {*o.draft, 0, 0}, ho);
+      return hydrostatics(model_hull(m), {*o.draft, 0, 0}, ho);
     });
     char line[512];
     std::snprintf(line, sizeof line,
