@@ -60,8 +60,8 @@ Command register_info(CLI::App& app) {
   c->add_flag("--json", o->json, "print one JSON object instead of the table");
   c->footer(
       "Per surface: control points, faces, edges, T-junctions, star points, boundary edges, the\n"
-      "s and t range of the knot coordinates, error and warning counts. Exit 0 even when the\n"
-      "model is invalid (use 'validate' to test).");
+      "parameter domain (the s and t ranges 'eval' accepts; for a NURBS its standard domain),\n"
+      "error and warning counts. Exit 0 even when the model is invalid (use 'validate' to test).");
   return {c, [o] { return run_info(*o); }};
 }
 
