@@ -368,5 +368,54 @@ TEST(BezierMeshFrames, BoundarySidesAreTheDomainsOutline) {
   EXPECT_DOUBLE_EQ(length, 12.0);  // the L of arms 3 and 1: 3 + 1 + 2 + 2 + 1 + 3
 }
 
+// Element sides know their neighbours without the chart: each shared piece is listed from both
+// sides with the same ranges swapped, the pieces cover every interior side, and the two patches
+// give the same point at matching positions (the cache is watertight across element sides).
+TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
+  std::mt19937 rng(77);
+  for (int c = 0; c < 6; ++c) {
+    const auto ts = testing::random_tmesh(
+        rng, {.removals = 3 + c, .zero_intervals = c % 2 == 1, .weights = c >= 3});
+    ASSERT_TRUE(ts.has_value());
+    const BezierMesh bm(*ts);
+    const SurfaceEvaluator ev(bm);
+    const double size = testing::max_coordinate(*ts);
+    std::size_t pieces = 0;
+    for (std::size_t e = 0; e < bm.n_elements(); ++e)
+      for (int k = 0; k < 4; ++k) {
+        double covered = 0, last = 0;
+        for (const SideNeighbour& n : bm.neighbours(e, k)) {
+          ++pieces;
+          EXPECT_LT(n.from, n.to);
+          EXPECT_GT(n.their_from, n.their_to);
+          EXPECT_GE(n.from, last - 1e-15);  // in order along the side
+          last = n.to;
+          covered += n.to - n.from;
+          // Listed the other way round from the neighbour.
+          bool mutual = false;
+          for (const SideNeighbour& m : bm.neighbours(n.element, n.side))
+            mutual |= m.element == e && m.side == k && std::abs(m.from - n.their_to) < 1e-14 &&
+                      std::abs(m.to - n.their_from) < 1e-14;
+          EXPECT_TRUE(mutual) << "element " << e << " side " << k;
+          for (double f : {0.0, 0.3, 0.71, 1.0}) {
+            const double x = n.from + f * (n.to - n.from),
+                         y = n.their_from + f * (n.their_to - n.their_from);
+            const auto a = side_point(k, x), b = side_point(n.side, y);
+            const Point3 pa = ev.point(SurfaceLocation(static_cast<std::uint32_t>(e), a[0], a[1]));
+            const Point3 pb = ev.point(SurfaceLocation(n.element, b[0], b[1]));
+            EXPECT_LE(distance(pa, pb), 1e-13 * size)
+                << "element " << e << " side " << k << " at " << f;
+          }
+        }
+        // A side is covered wholly by neighbours or lies on the boundary (rectangular domains).
+        if (!bm.is_boundary_side(e, k))
+          EXPECT_NEAR(covered, 1.0, 1e-13) << "element " << e << " side " << k;
+        else
+          EXPECT_EQ(covered, 0.0);
+      }
+    EXPECT_GT(pieces, 2 * bm.n_elements());
+  }
+}
+
 }  // namespace
 }  // namespace loftsman

@@ -54,6 +54,25 @@ struct SurfaceLocation {
   constexpr SurfaceLocation(std::uint32_t e, double u_, double v_) : element(e), u(u_), v(v_) {}
 };
 
+/// A piece of an element's side that it shares with another element. Sides are numbered and run
+/// counter-clockwise in the patch's (u, v): 0 is v = 0 (+u), 1 is u = 1 (+v), 2 is v = 1 (-u), 3 is
+/// u = 0 (-v); a position on a side is in [0, 1] along that direction. The piece runs from `from`
+/// to `to` on this side and from `their_from` to `their_to` on the neighbour's, the other way round
+/// (their_from > their_to), since the neighbour's side runs counter-clockwise about it.
+struct SideNeighbour {
+  std::uint32_t element = 0;
+  int side = 0;
+  double from = 0, to = 0, their_from = 0, their_to = 0;
+};
+
+/// The (u, v) of position x along side k of a patch (as SideNeighbour numbers them).
+constexpr std::array<double, 2> side_point(int k, double x) {
+  return k == 0   ? std::array<double, 2>{x, 0}
+         : k == 1 ? std::array<double, 2>{1, x}
+         : k == 2 ? std::array<double, 2>{1 - x, 1}
+                  : std::array<double, 2>{0, 1 - x};
+}
+
 /// How an element stores its operator.
 enum class OperatorKind : std::uint8_t {
   kRows,   ///< per function, a pair of 1-D Bernstein rows (the operator is their Kronecker product)
@@ -143,8 +162,15 @@ class BezierMesh {
             frames_[e], boxes_[e].width(), boxes_[e].height()};
   }
   OperatorKind operator_kind(std::size_t e) const;
-  /// True if side k of element e (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0, counter-clockwise) lies
-  /// on the boundary of the surface's domain: no element lies beyond its middle.
+  /// The elements beyond side k of element e (SideNeighbour), in order along the side; gaps are
+  /// where the side is on the boundary of the domain.
+  std::span<const SideNeighbour> neighbours(std::size_t e, int k) const {
+    const std::size_t i = 4 * e + static_cast<std::size_t>(k);
+    return {neighbours_.data() + neighbour_begin_[i],
+            neighbour_begin_[i + 1] - neighbour_begin_[i]};
+  }
+  /// True if side k of element e lies on the boundary of the surface's domain: no neighbour
+  /// covers its middle.
   bool is_boundary_side(std::size_t e, int k) const;
   std::span<const ParamBox> boxes() const { return boxes_; }
   ParamBox bounds() const { return bounds_; }
@@ -207,6 +233,9 @@ class BezierMesh {
   std::vector<std::array<double, 4>> rows_;
   std::vector<std::array<double, 16>> dense_;  // dense operator rows (OperatorKind::kDense)
   BigVector<ElementFrame> frames_;
+  std::vector<std::uint32_t> neighbour_begin_;  // CSR over (element, side)
+  std::vector<SideNeighbour> neighbours_;
+  void find_neighbours();
   ExtractOptions options_;
   BigVector<std::uint32_t> support_begin_, support_;  // CSR: elements of vertex v
   std::vector<double> s_lines_, t_lines_;             // the cell grid
