@@ -163,7 +163,16 @@ Point3 SurfaceEvaluator::point(Param p) const {
 }
 
 PointNormal SurfaceEvaluator::point_normal(Param p) const {
-  return point_normal(locate(p));
+  // The hot path of scattered evaluation: the chart's element and its patch directly, without
+  // forming the location.
+  const std::int64_t e = mesh_->find(p);
+  if (e < 0) locate(p);  // throws, naming the domain
+  const BezierElement el = mesh_->element(static_cast<std::size_t>(e));
+  const double ih = 1.0 / el.du, iv = 1.0 / el.dv;
+  double bu[4], du[4], bv[4], dv[4];
+  bernstein_d1((p.s - el.box.s0) * ih, bu, du);
+  bernstein_d1((p.t - el.box.t0) * iv, bv, dv);
+  return to_point_normal(patch_d1(el.patch, bu, du, bv, dv), ih, iv, el.polynomial);
 }
 
 SurfacePoint SurfaceEvaluator::evaluate(Param p) const {

@@ -208,7 +208,6 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     }
   boxes_.assign(boxes.begin(), boxes.end());
   frames_.assign(frames.begin(), frames.end());
-  find_neighbours();
   patches_.resize(boxes_.size());  // left unwritten: update_all fills them in parallel
   polynomial_.resize(boxes_.size());
 
@@ -478,60 +477,46 @@ bool BezierMesh::is_boundary_side(std::size_t e, int k) const {
   return true;
 }
 
-void BezierMesh::find_neighbours() {
-  // Beyond each side, the cells next to it, grouped into runs of one element; positions along
-  // both sides from the chart coordinates of the run's ends.
+std::vector<SideNeighbour> BezierMesh::neighbours(std::size_t e, int k) const {
+  // Beyond the side, the cells next to it, grouped into runs of one element; positions along
+  // both sides from the chart coordinates of the runs' ends.
   const int ci = static_cast<int>(s_lines_.size()) - 1, cj = static_cast<int>(t_lines_.size()) - 1;
   auto at = [&](int x, int y) {
     return cell_element_[static_cast<std::size_t>(x) + static_cast<std::size_t>(ci) * y];
   };
-  neighbour_begin_.assign(4 * boxes_.size() + 1, 0);
-  neighbours_.clear();
-  for (std::size_t e = 0; e < boxes_.size(); ++e) {
-    const ParamBox& b = boxes_[e];
-    const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
-    const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
-    for (int k = 0; k < 4; ++k) {
-      const bool along_s = k % 2 == 0;
-      const int fixed = k == 0 ? j0 - 1 : k == 1 ? i1 : k == 2 ? j1 : i0 - 1;
-      const int lo = along_s ? i0 : j0, hi = along_s ? i1 : j1;
-      const bool inside = fixed >= 0 && fixed < (along_s ? cj : ci);
-      const std::vector<double>& lines = along_s ? s_lines_ : t_lines_;
-      std::vector<SideNeighbour> runs;
-      for (int c = lo; inside && c < hi;) {
-        const std::int32_t n = along_s ? at(c, fixed) : at(fixed, c);
-        int d = c + 1;
-        while (d < hi && (along_s ? at(d, fixed) : at(fixed, d)) == n) ++d;
-        if (n >= 0) {
-          const ParamBox& nb = boxes_[static_cast<std::size_t>(n)];
-          const double a = lines[static_cast<std::size_t>(c)],
-                       z = lines[static_cast<std::size_t>(d)];
-          // Position of chart coordinate x on side k of box q: sides 0 and 1 run up, 2 and 3 down.
-          auto pos = [](const ParamBox& q, int side, double x) {
-            return side == 0   ? (x - q.s0) / q.width()
-                   : side == 1 ? (x - q.t0) / q.height()
-                   : side == 2 ? (q.s1 - x) / q.width()
-                               : (q.t1 - x) / q.height();
-          };
-          const int other = (k + 2) % 4;
-          const bool up = k < 2;  // this side runs toward larger coordinates
-          SideNeighbour sn;
-          sn.element = static_cast<std::uint32_t>(n);
-          sn.side = other;
-          sn.from = pos(b, k, up ? a : z);
-          sn.to = pos(b, k, up ? z : a);
-          sn.their_from = pos(nb, other, up ? a : z);
-          sn.their_to = pos(nb, other, up ? z : a);
-          runs.push_back(sn);
-        }
-        c = d;
-      }
-      if (k >= 2) std::reverse(runs.begin(), runs.end());  // in order along the side
-      neighbours_.insert(neighbours_.end(), runs.begin(), runs.end());
-      neighbour_begin_[4 * e + static_cast<std::size_t>(k) + 1] =
-          static_cast<std::uint32_t>(neighbours_.size());
+  // Position of chart coordinate x on side k of box q: sides 0 and 1 run up, 2 and 3 down.
+  auto pos = [](const ParamBox& q, int side, double x) {
+    return side == 0   ? (x - q.s0) / q.width()
+           : side == 1 ? (x - q.t0) / q.height()
+           : side == 2 ? (q.s1 - x) / q.width()
+                       : (q.t1 - x) / q.height();
+  };
+  const ParamBox& b = boxes_[e];
+  const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
+  const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
+  const bool along_s = k % 2 == 0;
+  const int fixed = k == 0 ? j0 - 1 : k == 1 ? i1 : k == 2 ? j1 : i0 - 1;
+  const int lo = along_s ? i0 : j0, hi = along_s ? i1 : j1;
+  const std::vector<double>& lines = along_s ? s_lines_ : t_lines_;
+  const int other = (k + 2) % 4;
+  const bool up = k < 2;  // this side runs toward larger coordinates
+  std::vector<SideNeighbour> runs;
+  if (fixed < 0 || fixed >= (along_s ? cj : ci)) return runs;
+  for (int c = lo; c < hi;) {
+    const std::int32_t n = along_s ? at(c, fixed) : at(fixed, c);
+    int d = c + 1;
+    while (d < hi && (along_s ? at(d, fixed) : at(fixed, d)) == n) ++d;
+    if (n >= 0) {
+      const ParamBox& nb = boxes_[static_cast<std::size_t>(n)];
+      const double a = lines[static_cast<std::size_t>(c)], z = lines[static_cast<std::size_t>(d)];
+      runs.push_back({static_cast<std::uint32_t>(n), other, pos(b, k, up ? a : z),
+                      pos(b, k, up ? z : a), pos(nb, other, up ? a : z),
+                      pos(nb, other, up ? z : a)});
     }
+    c = d;
   }
+  if (!up) std::reverse(runs.begin(), runs.end());  // in order along the side
+  return runs;
 }
 
 }  // namespace loftsman

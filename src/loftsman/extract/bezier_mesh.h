@@ -163,12 +163,9 @@ class BezierMesh {
   }
   OperatorKind operator_kind(std::size_t e) const;
   /// The elements beyond side k of element e (SideNeighbour), in order along the side; gaps are
-  /// where the side is on the boundary of the domain.
-  std::span<const SideNeighbour> neighbours(std::size_t e, int k) const {
-    const std::size_t i = 4 * e + static_cast<std::size_t>(k);
-    return {neighbours_.data() + neighbour_begin_[i],
-            neighbour_begin_[i + 1] - neighbour_begin_[i]};
-  }
+  /// where the side is on the boundary of the domain. Found on request (a few cells' work), not
+  /// stored: most users ask only at boundaries.
+  std::vector<SideNeighbour> neighbours(std::size_t e, int k) const;
   /// True if side k of element e lies on the boundary of the surface's domain: no neighbour
   /// covers its middle.
   bool is_boundary_side(std::size_t e, int k) const;
@@ -233,9 +230,6 @@ class BezierMesh {
   std::vector<std::array<double, 4>> rows_;
   std::vector<std::array<double, 16>> dense_;  // dense operator rows (OperatorKind::kDense)
   BigVector<ElementFrame> frames_;
-  std::vector<std::uint32_t> neighbour_begin_;  // CSR over (element, side)
-  std::vector<SideNeighbour> neighbours_;
-  void find_neighbours();
   ExtractOptions options_;
   BigVector<std::uint32_t> support_begin_, support_;  // CSR: elements of vertex v
   std::vector<double> s_lines_, t_lines_;             // the cell grid

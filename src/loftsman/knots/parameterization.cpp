@@ -10,23 +10,29 @@
 namespace loftsman {
 namespace {
 
-std::string vname(VertexId v) { return "vertex " + std::to_string(v.idx()); }
+std::string vname(VertexId v) {
+  return "vertex " + std::to_string(v.idx());
+}
 
 // Merges values that agree to `tol` into one (the smallest of the run), so that knot lines reached
-// along different paths compare equal exactly. Intervals below tol are rejected by validate().
-void snap(std::vector<double>& values, double tol) {
+// along different paths compare equal exactly, and returns the distinct values in order. Intervals
+// below tol are rejected by validate().
+std::vector<double> snap(std::vector<double>& values, double tol) {
   std::vector<std::size_t> order(values.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return values[a] < values[b]; });
   double run_start = 0, last = 0;
+  std::vector<double> lines;
   for (std::size_t k = 0; k < order.size(); ++k) {
     double& v = values[order[k]];
     if (k == 0 || v - last > tol) {
       run_start = v;
+      lines.push_back(v);
     }
     last = v;
     v = run_start;
   }
+  return lines;
 }
 
 }  // namespace
@@ -35,18 +41,25 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
   ParameterizationResult r;
   Parameterization& p = r.param;
   auto problem = [&](std::string msg, std::vector<VertexId> vs = {}, std::vector<FaceId> fs = {}) {
-    r.problems.push_back({ViolationKind::kParameterization, Severity::kError, std::move(msg),
-                          std::move(vs), {}, std::move(fs)});
+    r.problems.push_back({ViolationKind::kParameterization,
+                          Severity::kError,
+                          std::move(msg),
+                          std::move(vs),
+                          {},
+                          std::move(fs)});
   };
   if (mesh.n_faces() == 0) {
     problem("the surface has no faces");
     return r;
   }
   if (mesh.n_components() != 1) {
-    r.problems.push_back({ViolationKind::kDisconnected, Severity::kError,
+    r.problems.push_back({ViolationKind::kDisconnected,
+                          Severity::kError,
                           "the surface has " + std::to_string(mesh.n_components()) +
                               " separate pieces; store each piece as its own surface",
-                          {}, {}, {}});
+                          {},
+                          {},
+                          {}});
     return r;
   }
 
@@ -91,7 +104,8 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
   }
   for (std::size_t i = 0; i < mesh.n_halfedges(); ++i) {
     HalfedgeId h(i);
-    if (mesh.is_boundary(h)) p.halfedge_dir[i] = rotate(p.halfedge_dir[TMesh::opposite(h).idx()], 2);
+    if (mesh.is_boundary(h))
+      p.halfedge_dir[i] = rotate(p.halfedge_dir[TMesh::opposite(h).idx()], 2);
   }
 
   // Around each vertex the outgoing directions must turn counter-clockwise without repeats.
@@ -105,9 +119,10 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
       seen |= bit;
     });
     if (bad) {
-      problem(vname(v) + " has two edges leaving in the same parameter direction: its faces "
-                         "overlap in the parameter plane (a star point, or corners marked on the "
-                         "wrong vertices)",
+      problem(vname(v) +
+                  " has two edges leaving in the same parameter direction: its faces "
+                  "overlap in the parameter plane (a star point, or corners marked on the "
+                  "wrong vertices)",
               {v});
     }
   }
@@ -145,11 +160,12 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
     auto [lo, hi] = std::minmax_element(x.begin(), x.end());
     return std::max(*hi - *lo, 1.0);
   };
-  snap(s, tol::kKnotRelative * range(s));
-  snap(t, tol::kKnotRelative * range(t));
+  p.s_lines = snap(s, tol::kKnotRelative * range(s));
+  p.t_lines = snap(t, tol::kKnotRelative * range(t));
 
   // Every edge must agree with its endpoints' coordinates (Rule 1 around every cycle).
-  const double tol_s = 1e3 * tol::kKnotRelative * range(s), tol_t = 1e3 * tol::kKnotRelative * range(t);
+  const double tol_s = 1e3 * tol::kKnotRelative * range(s),
+               tol_t = 1e3 * tol::kKnotRelative * range(t);
   for (std::size_t e = 0; e < mesh.n_edges(); ++e) {
     HalfedgeId h = TMesh::halfedge(EdgeId(e), 0);
     VertexId a = mesh.from_vertex(h), b = mesh.to_vertex(h);
@@ -159,12 +175,15 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
     const bool along_s = is_s_dir(dir);
     const double moved = along_s ? ds * sign_of(dir) : dt * sign_of(dir);
     const double across = along_s ? dt : ds;
-    if (std::abs(moved - d) > (along_s ? tol_s : tol_t) || std::abs(across) > (along_s ? tol_t : tol_s)) {
-      problem("the knot intervals do not add up around a loop of faces (a hole, or a mesh that "
-              "wraps around): the edge from " + vname(a) + " to " + vname(b) + " has interval " +
-              std::to_string(d) + ", but the paths around the loop put its ends " +
-              std::to_string(moved) + " apart; make the intervals on the two sides of the loop sum equal",
-              {a, b});
+    if (std::abs(moved - d) > (along_s ? tol_s : tol_t) ||
+        std::abs(across) > (along_s ? tol_t : tol_s)) {
+      problem(
+          "the knot intervals do not add up around a loop of faces (a hole, or a mesh that "
+          "wraps around): the edge from " +
+              vname(a) + " to " + vname(b) + " has interval " + std::to_string(d) +
+              ", but the paths around the loop put its ends " + std::to_string(moved) +
+              " apart; make the intervals on the two sides of the loop sum equal",
+          {a, b});
       break;
     }
   }
@@ -174,13 +193,7 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
   for (std::size_t i = 0; i < nv; ++i) p.vertex_param[i] = {s[i], t[i]};
   p.s_tolerance = tol::kKnotRelative * range(s);
   p.t_tolerance = tol::kKnotRelative * range(t);
-  auto lines = [](std::vector<double> x) {
-    std::sort(x.begin(), x.end());
-    x.erase(std::unique(x.begin(), x.end()), x.end());
-    return x;
-  };
-  p.s_lines = lines(s);
-  p.t_lines = lines(t);
+
   p.bounds = {*std::min_element(s.begin(), s.end()), *std::max_element(s.begin(), s.end()),
               *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end())};
   p.face_box.resize(nf);
@@ -201,7 +214,9 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
     bool in = b.width() > 0 && b.height() > 0;
     mesh.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
       const EdgeId e = TMesh::edge(h);
-      if (mesh.is_boundary(TMesh::opposite(h)) && (knots.phantom(e)[0] != 0 || knots.phantom(e)[1] != 0)) in = false;
+      if (mesh.is_boundary(TMesh::opposite(h)) &&
+          (knots.phantom(e)[0] != 0 || knots.phantom(e)[1] != 0))
+        in = false;
     });
     p.face_in_domain[f] = in ? 1 : 0;
     if (!in) continue;
@@ -214,10 +229,13 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
   return r;
 }
 
-double Parameterization::snap(double x, Dir d) const {
-  const std::vector<double>& v = is_s_dir(d) ? s_lines : t_lines;
-  const double tol = is_s_dir(d) ? s_tolerance : t_tolerance;
-  auto it = std::lower_bound(v.begin(), v.end(), x);
+namespace {
+
+// The nearest of v[lo, hi) to x if within tol, else x.
+double nearest_within(const std::vector<double>& v, std::size_t lo, std::size_t hi, double x,
+                      double tol) {
+  auto it = std::lower_bound(v.begin() + static_cast<std::ptrdiff_t>(lo),
+                             v.begin() + static_cast<std::ptrdiff_t>(hi), x);
   double best = x, dist = tol;
   if (it != v.end() && std::abs(*it - x) <= dist) {
     best = *it;
@@ -225,6 +243,40 @@ double Parameterization::snap(double x, Dir d) const {
   }
   if (it != v.begin() && std::abs(*(it - 1) - x) <= dist) best = *(it - 1);
   return best;
+}
+
+}  // namespace
+
+double Parameterization::snap(double x, Dir d) const {
+  const std::vector<double>& v = is_s_dir(d) ? s_lines : t_lines;
+  return nearest_within(v, 0, v.size(), x, is_s_dir(d) ? s_tolerance : t_tolerance);
+}
+
+double Parameterization::snap(double x, Dir d, std::size_t hint) const {
+  const std::vector<double>& v = is_s_dir(d) ? s_lines : t_lines;
+  const double tol = is_s_dir(d) ? s_tolerance : t_tolerance;
+  const std::size_t n = v.size();
+  if (n == 0) return x;
+  // A few lines from the hint (a ray's knots are usually the next line or two), else the
+  // general search.
+  std::size_t i = std::min(hint, n - 1);
+  for (int step = 0; v[i] > x; ++step) {
+    if (i == 0 || step == 8) return snap(x, d);
+    --i;
+  }
+  for (int step = 0; i + 1 < n && v[i + 1] <= x; ++step) {
+    if (step == 8) return snap(x, d);
+    ++i;
+  }
+  // v[i] <= x < v[i + 1]: the nearer of the two, if within the tolerance.
+  const double below = x - v[i], above = i + 1 < n ? v[i + 1] - x : tol + 1;
+  if (below <= above) return below <= tol ? v[i] : x;
+  return above <= tol ? v[i + 1] : x;
+}
+
+std::size_t Parameterization::line_index(double x, Dir d) const {
+  const std::vector<double>& v = is_s_dir(d) ? s_lines : t_lines;
+  return static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), x) - v.begin());
 }
 
 const char* to_string(DomainSide side) {

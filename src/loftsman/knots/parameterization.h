@@ -22,14 +22,17 @@ enum class Dir : std::uint8_t { kPlusS = 0, kPlusT = 1, kMinusS = 2, kMinusT = 3
 constexpr Dir rotate(Dir d, int quarter_turns) {
   return static_cast<Dir>((static_cast<int>(d) + quarter_turns % 4 + 4) % 4);
 }
-constexpr bool is_s_dir(Dir d) { return d == Dir::kPlusS || d == Dir::kMinusS; }
-constexpr int sign_of(Dir d) { return (d == Dir::kPlusS || d == Dir::kPlusT) ? 1 : -1; }
+constexpr bool is_s_dir(Dir d) {
+  return d == Dir::kPlusS || d == Dir::kMinusS;
+}
+constexpr int sign_of(Dir d) {
+  return (d == Dir::kPlusS || d == Dir::kPlusT) ? 1 : -1;
+}
 const char* to_string(Dir d);
 
 /// A full side of a rectangular parameter domain (merge seams, boundary tangency handles).
 enum class DomainSide : std::uint8_t { kSMin, kSMax, kTMin, kTMax };
 const char* to_string(DomainSide side);  ///< "s_min", "s_max", "t_min", "t_max"
-
 
 struct Parameterization {
   std::vector<Dir> halfedge_dir;    ///< per halfedge
@@ -40,7 +43,7 @@ struct Parameterization {
   /// fewer than a full set of blending functions overlap, as outside [u_3, u_n] of an unclamped
   /// NURBS, which the T-spline then reproduces exactly on the NURBS's own domain.
   std::vector<char> face_in_domain;
-  ParamBox bounds;                  ///< of all vertices
+  ParamBox bounds;  ///< of all vertices
   /// The surface's parameter domain: the rectangle spanned by the faces in the domain
   /// (face_in_domain). For a NURBS this is the standard [u_3, u_(n+1)] x [v_3, v_(m+1)] that the
   /// exact conversion and CAD readers use; evaluation, `info` and export all mean this one.
@@ -60,6 +63,10 @@ struct Parameterization {
   /// x replaced by the knot line of the axis of d that it agrees with to the tolerance, if any:
   /// knot values found along different paths of the mesh then compare equal exactly.
   double snap(double x, Dir d) const;
+  /// The same, searching outward from line `hint` of that axis (a line near x): O(log distance).
+  double snap(double x, Dir d, std::size_t hint) const;
+  /// The index of knot line x of the axis of d (x must be one).
+  std::size_t line_index(double x, Dir d) const;
 };
 
 struct ParameterizationResult {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "loftsman/core/errors.h"
@@ -17,36 +18,41 @@ constexpr int sign_of_local(LocalDir d) {
 // The outgoing halfedges of a vertex counter-clockwise with their angle from the first, in
 // quarter turns: a face where the vertex is a corner spans 1, one where it lies on a side 2. On
 // the boundary the fan runs from the first edge after the outside round to the outgoing boundary
-// halfedge, so its angles are not taken modulo anything.
+// halfedge, so its angles are not taken modulo anything. Fixed storage with an angle -> halfedge
+// table: the walk asks it at every vertex it passes.
 class Fan {
  public:
+  // A vertex with more edges has more than four quarter turns: a star point whatever its faces.
+  static constexpr int kMax = 16;
+
   void build(const TMesh& m, VertexId v) {
-    h_.clear();
-    angle_.clear();
+    n_ = 0;
+    mask_ = 0;
     const HalfedgeId h0 = m.halfedge(v);
     boundary_ = m.is_boundary(h0);
     const HalfedgeId start = boundary_ ? m.ccw_rotated(h0) : h0;
     int a = 0;
     HalfedgeId h = start;
-    std::size_t guard = 0;
     do {
-      h_.push_back(h);
-      angle_.push_back(a);
+      if (n_ == kMax) {
+        star_ = true;
+        return;
+      }
+      h_[n_] = h;
+      angle_[n_] = a;
+      index_[a] = static_cast<std::int8_t>(n_);
+      mask_ |= std::uint64_t{1} << a;
+      ++n_;
       if (m.is_boundary(h)) break;  // the outgoing boundary halfedge closes a boundary fan
       a += m.starts_at_corner(h) ? 1 : 2;
       h = m.ccw_rotated(h);
-    } while (h != start && ++guard <= m.n_halfedges());
+    } while (h != start);
     total_ = a;  // interior: the full turn; boundary: the angle of the last halfedge
+    // As TMesh::is_star: other than four quarter turns inside, more than three on the boundary.
+    star_ = boundary_ ? total_ > 3 : total_ != 4;
   }
 
-  // As TMesh::is_star: other than four quarter turns inside, more than three on the boundary.
-  bool is_star() const { return boundary_ ? total_ > 3 : total_ != 4; }
-
-  int angle_of(HalfedgeId h) const {
-    for (std::size_t i = 0; i < h_.size(); ++i)
-      if (h_[i] == h) return angle_[i];
-    return -1;
-  }
+  bool is_star() const { return star_; }
 
   // Where direction `a` quarter turns counter-clockwise from the reference halfedge r points.
   struct Target {
@@ -54,8 +60,8 @@ class Fan {
     HalfedgeId h;  // kEdge: the halfedge straight on; kFace: the one whose face the ray enters
     EdgeId e;      // kLeave: the boundary edge the ray leaves through (invalid: none, clamped)
   };
-  Target toward(const TMesh& m, HalfedgeId r, int a) const {
-    if (is_star()) return {Target::kStar, {}, {}};
+  Target toward(HalfedgeId r, int a) const {
+    if (star_) return {Target::kStar, {}, {}};
     const int ar = angle_of(r);
     int goal;
     if (!boundary_) {
@@ -69,38 +75,44 @@ class Fan {
         // boundary halfedge's first (as the walk around the vertex meets it first).
         EdgeId e;
         if (ccw == total_ + 1)
-          e = TMesh::edge(h_.back());
+          e = TMesh::edge(h_[n_ - 1]);
         else if (cw == -1)
-          e = TMesh::edge(h_.front());
+          e = TMesh::edge(h_[0]);
         return {Target::kLeave, {}, e};
       }
       goal = in_ccw ? ccw : cw;
     }
-    for (std::size_t i = 0; i < h_.size(); ++i) {
-      if (angle_[i] == goal) return {Target::kEdge, h_[i], {}};
-      if (!m.is_boundary(h_[i]) && angle_[i] < goal &&
-          goal < angle_[i] + (m.starts_at_corner(h_[i]) ? 1 : 2))
-        return {Target::kFace, h_[i], {}};
-    }
+    if (has(goal)) return {Target::kEdge, h_[index_[goal]], {}};
+    // Strictly inside a sector: one of two quarter turns (a face the vertex lies on the side of),
+    // which starts a quarter turn before the goal.
+    const int before = boundary_ ? goal - 1 : (goal + 3) % 4;
+    if (before >= 0 && has(before)) return {Target::kFace, h_[index_[before]], {}};
     return {Target::kStar, {}, {}};  // cannot happen on a consistent fan
   }
 
   // True if some edge is perpendicular to a ray leaving along direction `a` from r.
   bool has_perpendicular(HalfedgeId r, int a) const {
     const int ar = angle_of(r);
-    for (int q : {a + 1, a - 1, a + 3, a - 3}) {
-      const int goal = boundary_ ? ar + q : ((ar + q) % 4 + 4) % 4;
-      if (boundary_ && (goal < 0 || goal > total_)) continue;
-      if (std::find(angle_.begin(), angle_.end(), goal) != angle_.end()) return true;
-    }
+    if (!boundary_) return has((ar + a + 1) % 4) || has((ar + a + 3) % 4);
+    for (int q : {a + 1, a - 1, a + 3, a - 3})
+      if (ar + q >= 0 && ar + q <= total_ && has(ar + q)) return true;
     return false;
   }
 
  private:
-  std::vector<HalfedgeId> h_;
-  std::vector<int> angle_;
-  int total_ = 0;
-  bool boundary_ = false;
+  bool has(int angle) const { return (mask_ >> angle) & 1u; }
+  int angle_of(HalfedgeId h) const {
+    for (int i = 0; i < n_; ++i)
+      if (h_[i] == h) return angle_[i];
+    return -1;
+  }
+
+  std::array<HalfedgeId, kMax> h_;
+  std::array<int, kMax> angle_;
+  std::array<std::int8_t, 2 * kMax + 1> index_;  // by angle, valid where mask_ has the bit
+  std::uint64_t mask_ = 0;
+  int n_ = 0, total_ = 0;
+  bool boundary_ = false, star_ = false;
 };
 
 class LocalRayCaster {
@@ -110,6 +122,10 @@ class LocalRayCaster {
   // The ray from from_vertex(from) in direction d of the frame of face(from).
   RayReach cast(HalfedgeId from, LocalDir d) {
     const VertexId origin = m_.from_vertex(from);
+    if (origin != origin_vertex_) {
+      origin_fan_.build(m_, origin);
+      origin_vertex_ = origin;
+    }
     RayReach out;
     n_hits_ = 0;
     along_ = 0;
@@ -125,8 +141,7 @@ class LocalRayCaster {
         throw InvalidModel("Rule-1 ray from vertex " + std::to_string(origin.idx()) +
                            " does not terminate: the mesh is inconsistent");
       if (at.is_valid()) {
-        if (fan_vertex_ != at) build_fan(at);
-        const Fan::Target go = fan_.toward(m_, ref, rel);
+        const Fan::Target go = fan_at(at).toward(ref, rel);
         if (go.kind == Fan::Target::kStar) {
           out.star = at;
           return out;
@@ -140,12 +155,12 @@ class LocalRayCaster {
           at = m_.to_vertex(go.h);
           ref = TMesh::opposite(go.h);
           rel = 2;
-          build_fan(at);
-          if (fan_.is_star()) {
+          const Fan& fan = fan_at(at);
+          if (fan.is_star()) {
             out.star = at;
             return out;
           }
-          if (fan_.has_perpendicular(ref, rel)) hit(along_);
+          if (fan.has_perpendicular(ref, rel)) hit(along_);
           continue;
         }
         // Into the face on whose side `at` lies, perpendicular to that side.
@@ -221,9 +236,14 @@ class LocalRayCaster {
     if (n_hits_ < 2) hits_[n_hits_++] = value;
   }
 
-  void build_fan(VertexId v) {
-    fan_.build(m_, v);
-    fan_vertex_ = v;
+  // The fan of v: the ray's origin keeps its own (its four rays start there), the rest share one.
+  const Fan& fan_at(VertexId v) {
+    if (v == origin_vertex_) return origin_fan_;
+    if (v != fan_vertex_) {
+      fan_.build(m_, v);
+      fan_vertex_ = v;
+    }
+    return fan_;
   }
 
   // The ray leaves the mesh through boundary edge e: its phantom intervals follow.
@@ -240,8 +260,8 @@ class LocalRayCaster {
   std::array<double, 2> hits_{};
   int n_hits_ = 0;
   double along_ = 0;
-  Fan fan_;  // scratch, reused across rays: the fan of fan_vertex_
-  VertexId fan_vertex_;
+  Fan fan_, origin_fan_;  // scratch, reused across rays: the fans of fan_vertex_, origin_vertex_
+  VertexId fan_vertex_, origin_vertex_;
   std::vector<HalfedgeId> side_;  // likewise
 };
 
@@ -324,8 +344,13 @@ std::vector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& c
     LocalKnots& k = out[i];
     k.s = {p.s - sm[1], p.s - sm[0], p.s, p.s + sp[0], p.s + sp[1]};
     k.t = {p.t - tm[1], p.t - tm[0], p.t, p.t + tp[0], p.t + tp[1]};
-    for (double& x : k.s) x = chart.snap(x, Dir::kPlusS);
-    for (double& x : k.t) x = chart.snap(x, Dir::kPlusT);
+    // The anchor is on a line; its knots are near it along the lines.
+    const std::size_t hs = chart.line_index(p.s, Dir::kPlusS),
+                      ht = chart.line_index(p.t, Dir::kPlusT);
+    for (int i : {0, 1, 3, 4}) {  // the middle knots are the anchor's own, exact lines
+      k.s[i] = chart.snap(k.s[i], Dir::kPlusS, hs);
+      k.t[i] = chart.snap(k.t[i], Dir::kPlusT, ht);
+    }
   }
   return out;
 }
