@@ -15,6 +15,7 @@
 #include "loftsman/io/json_io.h"
 #include "loftsman/knots/builders.h"
 #include "support/cli_fixture.h"
+#include "support/meshes.h"
 
 namespace loftsman {
 namespace {
@@ -24,15 +25,7 @@ using testing::quote;
 using testing::Result;
 
 TensorGrid grid(int nu, int nv, std::vector<double> u, std::vector<double> v) {
-  TensorGrid g;
-  g.nu = nu;
-  g.nv = nv;
-  g.u_knots = std::move(u);
-  g.v_knots = std::move(v);
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i)
-      g.points.push_back({1.0 * i, 1.0 * j, 0.3 * std::sin(i + 2.0 * j)});
-  return g;
+  return testing::wavy_grid(nu, nv, std::move(u), std::move(v));
 }
 
 // The NURBS at (u, v) by its tensor-product basis functions: the independent reference.

@@ -56,15 +56,7 @@ TEST(FramesCorpus, LoftedSeries60) {
 
 TEST(FramesCorpus, MergedUnlikeNurbs) {
   auto grid = [](int nu, std::vector<double> u, double x0) {
-    TensorGrid g;
-    g.nu = nu;
-    g.nv = 4;
-    g.u_knots = std::move(u);
-    g.v_knots = {0, 0, 0, 0, 1, 1, 1, 1};
-    for (int j = 0; j < g.nv; ++j)
-      for (int i = 0; i < g.nu; ++i)
-        g.points.push_back({x0 + i, 1.0 * j, 0.2 * std::cos(x0 + i + j)});
-    return g;
+    return testing::wavy_grid(nu, 4, std::move(u), {0, 0, 0, 0, 1, 1, 1, 1}, x0);
   };
   const TensorGrid a = grid(5, {0, 0, 0, 0, 0.4, 1, 1, 1, 1}, 0);
   const TensorGrid b = grid(6, {0, 0, 0, 0, 0.2, 0.5, 1, 1, 1, 1}, 4);

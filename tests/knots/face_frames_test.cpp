@@ -110,13 +110,8 @@ TEST(LocalRule1, SameAsTheGlobalWalkOnTheSharedMeshes) {
 }
 
 TEST(LocalRule1, SameAsTheGlobalWalkOnUnclampedNurbs) {
-  TensorGrid g;
-  g.nu = 5;
-  g.nv = 4;
-  g.u_knots = {0, 1, 2, 3, 4, 5, 6, 7, 8};
-  g.v_knots = {-1, 0, 0.5, 2, 2.25, 3, 5, 6};
-  for (int j = 0; j < g.nv; ++j)
-    for (int i = 0; i < g.nu; ++i) g.points.push_back({1.0 * i, 1.0 * j, std::sin(i + 2.0 * j)});
+  const TensorGrid g =
+      testing::wavy_grid(5, 4, {0, 1, 2, 3, 4, 5, 6, 7, 8}, {-1, 0, 0.5, 2, 2.25, 3, 5, 6});
   expect_both(tspline_from_tensor_grid(g), "unclamped NURBS", 5);
 }
 

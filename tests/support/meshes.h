@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "loftsman/knots/builders.h"
 
@@ -83,6 +85,21 @@ inline TSpline with_turned_frames(const TSpline& ts, unsigned seed) {
     kd.phantoms[e] = ts.knots().phantom(old);
   }
   return TSpline(std::move(turned), std::move(kd), ts.points(), ts.weights());
+}
+
+/// A cubic NURBS net of nu x nv points on a wavy sheet, point (i, j) at (x0 + i, j, z(x0 + i, j)):
+/// two grids with x0 apart by nu - 1 share the seam column.
+inline TensorGrid wavy_grid(int nu, int nv, std::vector<double> u_knots,
+                            std::vector<double> v_knots, double x0 = 0) {
+  TensorGrid g;
+  g.nu = nu;
+  g.nv = nv;
+  g.u_knots = std::move(u_knots);
+  g.v_knots = std::move(v_knots);
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i)
+      g.points.push_back({x0 + i, 1.0 * j, 0.3 * std::sin(x0 + i + 2.0 * j)});
+  return g;
 }
 
 /// The scale that absolute test tolerances are relative to: the largest control-point coordinate,

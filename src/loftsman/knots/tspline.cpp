@@ -15,18 +15,23 @@ struct TSpline::Derived {
   std::string knots_error;  // set if the knot vectors could not be put in the chart
 };
 
-TSpline::TSpline(TMesh mesh, KnotData knots, std::vector<Point3> points, std::vector<double> weights)
-    : mesh_(std::move(mesh)), knots_(std::move(knots)), points_(std::move(points)), weights_(std::move(weights)) {
+TSpline::TSpline(TMesh mesh, KnotData knots, std::vector<Point3> points,
+                 std::vector<double> weights)
+    : mesh_(std::move(mesh)),
+      knots_(std::move(knots)),
+      points_(std::move(points)),
+      weights_(std::move(weights)) {
   if (weights_.empty()) weights_.assign(points_.size(), 1.0);
   if (knots_.phantoms.empty()) knots_.phantoms.assign(knots_.intervals.size(), {0.0, 0.0});
   if (points_.size() != mesh_.n_vertices() || weights_.size() != mesh_.n_vertices())
     throw InvalidInput("a T-spline needs one control point and one weight per vertex: " +
                        std::to_string(mesh_.n_vertices()) + " vertices, " +
-                       std::to_string(points_.size()) + " points, " + std::to_string(weights_.size()) +
-                       " weights");
+                       std::to_string(points_.size()) + " points, " +
+                       std::to_string(weights_.size()) + " weights");
   if (knots_.intervals.size() != mesh_.n_edges() || knots_.phantoms.size() != mesh_.n_edges())
-    throw InvalidInput("a T-spline needs one knot interval per edge: " + std::to_string(mesh_.n_edges()) +
-                       " edges, " + std::to_string(knots_.intervals.size()) + " intervals");
+    throw InvalidInput(
+        "a T-spline needs one knot interval per edge: " + std::to_string(mesh_.n_edges()) +
+        " edges, " + std::to_string(knots_.intervals.size()) + " intervals");
 }
 
 TSpline::TSpline(const TSpline& o)
@@ -41,8 +46,11 @@ TSpline& TSpline::operator=(const TSpline& o) {
   return *this;
 }
 TSpline::TSpline(TSpline&& o) noexcept
-    : mesh_(std::move(o.mesh_)), knots_(std::move(o.knots_)), points_(std::move(o.points_)),
-      weights_(std::move(o.weights_)), derived_(std::move(o.derived_)) {}
+    : mesh_(std::move(o.mesh_)),
+      knots_(std::move(o.knots_)),
+      points_(std::move(o.points_)),
+      weights_(std::move(o.weights_)),
+      derived_(std::move(o.derived_)) {}
 TSpline& TSpline::operator=(TSpline&& o) noexcept {
   mesh_ = std::move(o.mesh_);
   knots_ = std::move(o.knots_);
@@ -67,8 +75,10 @@ const TSpline::Derived& TSpline::derived() const {
     }
     d->param = compute_parameterization(mesh_, knots_);
     if (d->param.ok) {
-      if (!d->frames.ok) d->knots_error = d->frames.problems.front().message;
-      else if (!d->anchors_error.empty()) d->knots_error = d->anchors_error;
+      if (!d->frames.ok)
+        d->knots_error = d->frames.problems.front().message;
+      else if (!d->anchors_error.empty())
+        d->knots_error = d->anchors_error;
       else
         try {
           d->knots = chart_knots(mesh_, d->param.param, d->anchors);
@@ -81,16 +91,26 @@ const TSpline::Derived& TSpline::derived() const {
   return *derived_;
 }
 
-const FaceFramesResult& TSpline::face_frames_result() const { return derived().frames; }
+const FaceFramesResult& TSpline::face_frames_result() const {
+  return derived().frames;
+}
+
+namespace {
+
+[[noreturn]] void throw_reasons(const char* what, const std::vector<Violation>& problems) {
+  std::ostringstream os;
+  os << what << ":";
+  for (const auto& p : problems) os << "\n  - " << p.message;
+  throw InvalidModel(os.str());
+}
+
+}  // namespace
 
 const FaceFrames& TSpline::face_frames() const {
   const auto& r = derived().frames;
-  if (!r.ok) {
-    std::ostringstream os;
-    os << "the surface has faces that are not rectangles in their knot intervals:";
-    for (const auto& p : r.problems) os << "\n  - " << p.message;
-    throw InvalidModel(os.str());
-  }
+  if (!r.ok)
+    throw_reasons("the surface has faces that are not rectangles in their knot intervals",
+                  r.problems);
   return r.frames;
 }
 
@@ -101,16 +121,13 @@ const std::vector<AnchorKnots>& TSpline::anchor_knots() const {
   return d.anchors;
 }
 
-const ParameterizationResult& TSpline::parameterization_result() const { return derived().param; }
+const ParameterizationResult& TSpline::parameterization_result() const {
+  return derived().param;
+}
 
 const Parameterization& TSpline::parameterization() const {
   const auto& r = derived().param;
-  if (!r.ok) {
-    std::ostringstream os;
-    os << "the surface has no global knot coordinates:";
-    for (const auto& p : r.problems) os << "\n  - " << p.message;
-    throw InvalidModel(os.str());
-  }
+  if (!r.ok) throw_reasons("the surface has no global knot coordinates", r.problems);
   return r.param;
 }
 
