@@ -275,6 +275,30 @@ TEST(LinesPlan, WigleyDrawingHasThreeViewsAtOneScale) {
   EXPECT_NE(svg.find("Scale 1:"), std::string::npos);
 }
 
+// The outline is every surface's domain boundary, element side by element side, joined end to
+// end: the Wigley hull's keel, stem, sheer and stern are one closed curve in the profile and in
+// the half-breadth plan, through the domain's corners.
+TEST(LinesPlan, OutlineIsTheDomainBoundaryInOneClosedCurve) {
+  const HullModel hull = HullModel::from_tsplines({testing::wigley_surface(kWigley, 3, 3)}, true);
+  LinesPlanOptions o;
+  o.design_draft = kWigley.T;
+  const Element root = Xml(lines_plan_svg(hull, o)).document();
+  for (const char* id : {"profile", "half-breadth"}) {
+    const Element* g = child_by_id(root, id);
+    ASSERT_TRUE(g);
+    int n = 0;
+    for (const Element* pl : view_of(*g).polylines) {
+      if (pl->attr("class") != "outline") continue;
+      ++n;
+      const auto pts = points_of(*pl);
+      ASSERT_GE(pts.size(), 16u);
+      EXPECT_NEAR(pts.front()[0], pts.back()[0], 1e-3) << id;
+      EXPECT_NEAR(pts.front()[1], pts.back()[1], 1e-3) << id;
+    }
+    EXPECT_EQ(n, 1) << id;
+  }
+}
+
 // Counting the polylines of each kind and section of a drawing, with the sides of the body plan.
 std::map<std::string, int> census(const std::string& svg) {
   const Element root = Xml(svg).document();

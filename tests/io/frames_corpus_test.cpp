@@ -1,6 +1,7 @@
 // Face-local Rule 1 against the global walk it replaced (support/frames_check.h) on the surfaces
 // the rest of the suite works with: every step of the demo hull and its deck, the shipped
-// fixtures, a lofted Series 60 hull, and a merge of unlike NURBS along a side.
+// fixtures, a lofted Series 60 hull, a merge of unlike NURBS along a side, and the results of
+// refinement, deletion and simplification.
 
 #include <gtest/gtest.h>
 
@@ -11,8 +12,12 @@
 #include "loftsman/io/json_io.h"
 #include "loftsman/knots/builders.h"
 #include "loftsman/ops/loft_stations.h"
+#include "loftsman/ops/delete.h"
 #include "loftsman/ops/merge.h"
+#include "loftsman/ops/refine.h"
+#include "loftsman/ops/simplify.h"
 #include "support/frames_check.h"
+#include "support/meshes.h"
 #include "support/offset_data.h"
 
 namespace loftsman {
@@ -62,6 +67,21 @@ TEST(FramesCorpus, MergedUnlikeNurbs) {
   const TensorGrid b = grid(6, {0, 0, 0, 0, 0.2, 0.5, 1, 1, 1, 1}, 4);
   // The seam is a's last column and b's first, the same curve: unlike knots across it.
   expect_frames_match_global(merge(a, DomainSide::kSMax, b, DomainSide::kSMin), "merge");
+}
+
+TEST(FramesCorpus, RefinedDeletedAndSimplified) {
+  const std::vector<double> k{0, 0, 1, 2, 3, 4, 5, 6, 7, 7};
+  const TSpline ts = testing::shaped(full_grid_lines(k, k), 1);
+  const TSpline fine = refine(ts, lines_for(ts, FacePoint{{3.5, 2.5}}));
+  expect_frames_match_global(fine, "refined");
+  // Delete a point of the original rows next to the inserted detail (relaxing, not exact).
+  VertexId v;
+  for (std::size_t i = 0; i < fine.n_control_points() && !v.is_valid(); ++i)
+    if (fine.parameterization().param(VertexId(i)) == Param{4, 3}) v = VertexId(i);
+  ASSERT_TRUE(v.is_valid());
+  expect_frames_match_global(delete_point(fine, v), "deleted");
+  const DemoSteps d = make_demo_steps();
+  expect_frames_match_global(simplify(d.final_surface, {.tolerance = 1e-2}), "simplified demo hull");
 }
 
 }  // namespace

@@ -108,35 +108,48 @@ std::vector<Polyline> buttock_curves(const HullModel& hull, double b, const Sect
   return out;
 }
 
-// The edges of every surface's parameter domain, sampled on the exact surface: keel, stem, stern,
-// sheer, transom edges; points at most about `step` apart.
+// The edges of every surface's domain, whatever its shape (keel, stem, stern, sheer, transom): the
+// element sides on the domain's boundary, each sampled on the exact surface at points at most
+// about `step` apart, joined end to end into polylines.
 std::vector<Polyline> outline_curves(const HullModel& hull, double step) {
   std::vector<Polyline> out;
   const double tiny = 1e-9 * hull.size();
   for (std::size_t i = 0; i < hull.n_surfaces(); ++i) {
-    const SurfaceEvaluator ev(hull.mesh(i));
-    const ParamBox b = ev.bounds();
-    for (int side = 0; side < 4; ++side) {
-      auto at = [&](double a) {
-        if (side == 0) return Param{b.s0 + a * b.width(), b.t0};
-        if (side == 1) return Param{b.s1, b.t0 + a * b.height()};
-        if (side == 2) return Param{b.s0 + a * b.width(), b.t1};
-        return Param{b.s0, b.t0 + a * b.height()};
-      };
-      double length = 0;
-      for (int k = 0; k < 64; ++k)
-        if (ev.in_domain(at(k / 64.0)) && ev.in_domain(at((k + 1) / 64.0)))
-          length += distance(ev.point(at(k / 64.0)), ev.point(at((k + 1) / 64.0)));
-      const int n = std::clamp(static_cast<int>(std::ceil(length / step)), 64, 4096);
-      Polyline p;
-      for (int k = 0; k <= n; ++k) {
-        const Param q = at(double(k) / n);
-        if (ev.in_domain(q)) p.push_back(ev.point(q));
+    const BezierMesh& m = hull.mesh(i);
+    const SurfaceEvaluator ev(m);
+    std::vector<Polyline> pieces;
+    for (std::size_t e = 0; e < m.n_elements(); ++e)
+      for (int k = 0; k < 4; ++k) {
+        if (!m.is_boundary_side(e, k)) continue;
+        auto at = [&](double x) {
+          const auto uv = side_point(k, x);
+          return ev.point(SurfaceLocation(static_cast<std::uint32_t>(e), uv[0], uv[1]));
+        };
+        double length = 0;
+        for (int j = 0; j < 16; ++j) length += distance(at(j / 16.0), at((j + 1) / 16.0));
+        const int n = std::clamp(static_cast<int>(std::ceil(length / step)), 4, 1024);
+        Polyline p;
+        for (int j = 0; j <= n; ++j) p.push_back(at(double(j) / n));
+        pieces.push_back(std::move(p));
       }
-      if (p.size() < 2) continue;
+    // Join pieces whose ends meet (sides run counter-clockwise, so one's end is the next's start).
+    std::vector<char> used(pieces.size(), 0);
+    for (std::size_t a = 0; a < pieces.size(); ++a) {
+      if (used[a]) continue;
+      used[a] = 1;
+      Polyline line = pieces[a];
+      for (bool grew = true; grew;) {
+        grew = false;
+        for (std::size_t b = 0; b < pieces.size(); ++b) {
+          if (used[b] || distance(line.back(), pieces[b].front()) > tiny) continue;
+          line.insert(line.end(), pieces[b].begin() + 1, pieces[b].end());
+          used[b] = 1;
+          grew = true;
+        }
+      }
       double ext = 0;
-      for (const Point3& q : p) ext = std::max(ext, distance(q, p.front()));
-      if (ext > tiny) to_port(p, hull.symmetric(), out);
+      for (const Point3& q : line) ext = std::max(ext, distance(q, line.front()));
+      if (ext > tiny) to_port(line, hull.symmetric(), out);
     }
   }
   return out;
