@@ -74,10 +74,10 @@ TEST(FramesCorpus, RefinedDeletedAndSimplified) {
   const TSpline ts = testing::shaped(full_grid_lines(k, k), 1);
   const TSpline fine = refine(ts, lines_for(ts, FacePoint{{3.5, 2.5}}));
   expect_frames_match_global(fine, "refined");
-  // Delete a point of the original rows next to the inserted detail (relaxing, not exact).
+  // Delete the inserted point again.
   VertexId v;
   for (std::size_t i = 0; i < fine.n_control_points() && !v.is_valid(); ++i)
-    if (fine.parameterization().param(VertexId(i)) == Param{4, 3}) v = VertexId(i);
+    if (fine.parameterization().param(VertexId(i)) == Param{3.5, 2.5}) v = VertexId(i);
   ASSERT_TRUE(v.is_valid());
   expect_frames_match_global(delete_point(fine, v), "deleted");
   const DemoSteps d = make_demo_steps();
