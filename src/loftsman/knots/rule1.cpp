@@ -61,8 +61,8 @@ class Fan {
     EdgeId e;      // kLeave: the boundary edge the ray leaves through (invalid: none, clamped)
   };
   Target toward(HalfedgeId r, int a) const {
-    if (star_) return {Target::kStar, {}, {}};
     const int ar = angle_of(r);
+    if (star_ || ar < 0) return {Target::kStar, {}, {}};  // (r is always in the fan)
     int goal;
     if (!boundary_) {
       goal = (ar + a) % 4;
@@ -93,6 +93,7 @@ class Fan {
   // True if some edge is perpendicular to a ray leaving along direction `a` from r.
   bool has_perpendicular(HalfedgeId r, int a) const {
     const int ar = angle_of(r);
+    if (ar < 0) return false;
     if (!boundary_) return has((ar + a + 1) % 4) || has((ar + a + 3) % 4);
     for (int q : {a + 1, a - 1, a + 3, a - 3})
       if (ar + q >= 0 && ar + q <= total_ && has(ar + q)) return true;
