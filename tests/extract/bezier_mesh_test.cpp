@@ -293,8 +293,8 @@ TEST(BezierMeshFrames, ElementsTileTheirFacesInFaceLocalRectangles) {
       EXPECT_LE(r.v1, fr.size[f.idx()][1] + 1e-12);
       // The patch's u axis (chart +s) runs along the face-frame axis that has the box's width.
       const bool u_along_u = el.frame.u_dir % 2 == 0;
-      EXPECT_NEAR(u_along_u ? r.u1 - r.u0 : r.v1 - r.v0, el.du, 1e-12);
-      EXPECT_NEAR(u_along_u ? r.v1 - r.v0 : r.u1 - r.u0, el.dv, 1e-12);
+      EXPECT_NEAR(u_along_u ? r.u1 - r.u0 : r.v1 - r.v0, el.length_u, 1e-12);
+      EXPECT_NEAR(u_along_u ? r.v1 - r.v0 : r.u1 - r.u0, el.length_v, 1e-12);
       EXPECT_EQ(turn(static_cast<int>(p.dir(m.halfedge(f))), el.frame.u_dir), 0) << "element " << e;
       covered[f.idx()] += (r.u1 - r.u0) * (r.v1 - r.v0);
     }
@@ -343,9 +343,18 @@ TEST(BezierMeshDense, DenseOperatorsGiveTheSamePatchesAndUpdates) {
       EXPECT_DOUBLE_EQ(dense.element(e).patch[q].w, fresh.element(e).patch[q].w) << "element " << e;
     }
   // A rebuild after a geometry change keeps the dense form.
+  // A rebuild keeps the dense form, with the dense rows of exactly its terms (none left over
+  // from the previous mesh), and the patches of a fresh extraction.
   const BezierMesh rebuilt(ts, dense, *ts0);
-  for (std::size_t e = 0; e < rebuilt.n_elements(); ++e)
+  EXPECT_LT(rebuilt.n_rebuilt(), rebuilt.n_elements());
+  EXPECT_EQ(rebuilt.stats().dense_rows, rebuilt.stats().operator_terms);
+  for (std::size_t e = 0; e < rebuilt.n_elements(); ++e) {
     EXPECT_EQ(rebuilt.operator_kind(e), OperatorKind::kDense);
+    EXPECT_EQ(rebuilt.operator_rows(e), fresh.operator_rows(e)) << "element " << e;
+    for (int q = 0; q < 16; ++q)
+      EXPECT_DOUBLE_EQ(rebuilt.element(e).patch[q].z, fresh.element(e).patch[q].z)
+          << "element " << e;
+  }
 }
 
 TEST(BezierMeshFrames, BoundarySidesAreTheDomainsOutline) {
@@ -368,9 +377,9 @@ TEST(BezierMeshFrames, BoundarySidesAreTheDomainsOutline) {
   EXPECT_DOUBLE_EQ(length, 12.0);  // the L of arms 3 and 1: 3 + 1 + 2 + 2 + 1 + 3
 }
 
-// Element sides know their neighbours without the chart: each shared piece is listed from both
-// sides with the same ranges swapped, the pieces cover every interior side, and the two patches
-// give the same point at matching positions (the cache is watertight across element sides).
+// Element sides know their neighbours through the per-element API: each shared piece is listed from
+// both sides with the same ranges swapped, the pieces cover every interior side, and the two
+// patches give the same point at matching positions (the cache is watertight across element sides).
 TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
   std::mt19937 rng(77);
   for (int c = 0; c < 6; ++c) {

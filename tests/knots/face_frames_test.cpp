@@ -40,27 +40,55 @@ void expect_both(const TSpline& ts, const std::string& name, unsigned seed) {
 }
 
 TEST(FaceFrames, SidesRunInTheirLocalDirectionsAndTheLoopCloses) {
-  const TSpline ts =
+  // With every face's frame turned at random, each vertex of a face's loop sits at its chart
+  // offset from corner 0 turned into the face's frame (u along chart direction dir(corner 0)).
+  const TSpline base =
       tspline_from_face_list(face_list_from_index_lines(testing::partial_line_mesh()));
-  const TMesh& m = ts.mesh();
-  const FaceFrames& fr = ts.face_frames();
-  const Parameterization& p = ts.parameterization();
-  for (std::size_t f = 0; f < m.n_faces(); ++f) {
-    const HalfedgeId h0 = m.halfedge(FaceId(f));
-    EXPECT_EQ(fr.at(h0), (FaceUV{0, 0}));
-    const ParamBox& b = p.face_box[f];
-    // Face extents are the chart box's sides, in the order the face's frame turns them.
-    const bool u_is_s = is_s_dir(p.dir(h0));
-    EXPECT_EQ(fr.size[f][0], u_is_s ? b.width() : b.height());
-    EXPECT_EQ(fr.size[f][1], u_is_s ? b.height() : b.width());
-    // Each vertex of the loop sits where the chart puts it, relative to corner 0.
-    m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
-      const Param a = p.param(m.from_vertex(h0)), x = p.param(m.from_vertex(h));
-      const double ds = x.s - a.s, dt = x.t - a.t;
-      EXPECT_DOUBLE_EQ(fr.at(h).u, std::abs(u_is_s ? ds : dt));
-      EXPECT_DOUBLE_EQ(fr.at(h).v, std::abs(u_is_s ? dt : ds));
-    });
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const TSpline ts = with_turned_frames(base, seed);
+    const TMesh& m = ts.mesh();
+    const FaceFrames& fr = ts.face_frames();
+    const Parameterization& p = ts.parameterization();
+    std::array<int, 4> turns{0, 0, 0, 0};
+    for (std::size_t f = 0; f < m.n_faces(); ++f) {
+      const HalfedgeId h0 = m.halfedge(FaceId(f));
+      EXPECT_EQ(fr.at(h0), (FaceUV{0, 0}));
+      const int g0 = static_cast<int>(p.dir(h0));
+      ++turns[static_cast<std::size_t>(g0)];
+      const ParamBox& b = p.face_box[f];
+      EXPECT_EQ(fr.size[f][0], g0 % 2 == 0 ? b.width() : b.height());
+      EXPECT_EQ(fr.size[f][1], g0 % 2 == 0 ? b.height() : b.width());
+      const Param a = p.param(m.from_vertex(h0));
+      m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
+        const Param x = p.param(m.from_vertex(h));
+        const double ds = x.s - a.s, dt = x.t - a.t;
+        // Chart offset (ds, dt) in a frame whose u runs in chart direction g0.
+        const FaceUV want = g0 == 0   ? FaceUV{ds, dt}
+                            : g0 == 1 ? FaceUV{dt, -ds}
+                            : g0 == 2 ? FaceUV{-ds, -dt}
+                                      : FaceUV{-dt, ds};
+        EXPECT_DOUBLE_EQ(fr.at(h).u, want.u) << "face " << f;
+        EXPECT_DOUBLE_EQ(fr.at(h).v, want.v) << "face " << f;
+      });
+    }
+    // The frames really were turned every way.
+    for (int k = 0; k < 4; ++k) EXPECT_GT(turns[static_cast<std::size_t>(k)], 0) << "seed " << seed;
   }
+}
+
+// A chart far from its origin (knots near 1e4 spanning a few units): the knot vectors are still
+// the global walk's, on the chart's lines exactly.
+TEST(LocalRule1, SameAsTheGlobalWalkOnAChartFarFromItsOrigin) {
+  std::vector<double> u{10000, 10000, 10000, 10000}, v{-7000, -7000, -7000, -7000};
+  for (double x : {0.1, 0.35, 0.7, 1.3, 1.45}) u.push_back(10000 + x);
+  for (double x : {0.2, 0.3, 0.9}) v.push_back(-7000 + x);
+  for (int k = 0; k < 4; ++k) {
+    u.push_back(10001.5);
+    v.push_back(-6999);
+  }
+  const TSpline ts = tspline_from_tensor_grid(
+      testing::wavy_grid(static_cast<int>(u.size()) - 4, static_cast<int>(v.size()) - 4, u, v));
+  expect_both(ts, "offset chart", 9);
 }
 
 TEST(FaceFrames, TransitionTurnsDirectionsIntoTheNeighboursFrame) {

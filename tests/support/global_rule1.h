@@ -1,7 +1,7 @@
 #pragma once
 // The Rule-1 walk over the global (s, t) chart: the implementation of rule1.cpp before knot vectors
 // were derived in face-local frames. Kept, unchanged but for its name, as the reference the local
-// frames are tested against on every chart-having mesh (tests/knots/local_frames_test.cpp).
+// frames are tested against on every chart-having mesh (tests/knots/face_frames_test.cpp, tests/io/frames_corpus_test.cpp).
 
 #include <array>
 #include <string>

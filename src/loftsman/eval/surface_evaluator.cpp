@@ -99,7 +99,7 @@ SurfaceLocation SurfaceEvaluator::locate(Param p) const {
 
 HomogeneousJet SurfaceEvaluator::homogeneous(const SurfaceLocation& l) const {
   const BezierElement el = element(l);
-  const double hs = el.du, ht = el.dv;
+  const double hs = el.length_u, ht = el.length_v;
   const Bernstein3 bu = bernstein3(l.u), bv = bernstein3(l.v);
   HomogeneousJet h{};
   for (int j = 0; j < 4; ++j)
@@ -138,7 +138,7 @@ PointNormal SurfaceEvaluator::point_normal(const SurfaceLocation& l) const {
   double bu[4], du[4], bv[4], dv[4];
   bernstein_d1(l.u, bu, du);
   bernstein_d1(l.v, bv, dv);
-  return to_point_normal(patch_d1(el.patch, bu, du, bv, dv), 1.0 / el.du, 1.0 / el.dv,
+  return to_point_normal(patch_d1(el.patch, bu, du, bv, dv), 1.0 / el.length_u, 1.0 / el.length_v,
                          el.polynomial);
 }
 
@@ -168,7 +168,7 @@ PointNormal SurfaceEvaluator::point_normal(Param p) const {
   const std::int64_t e = mesh_->find(p);
   if (e < 0) locate(p);  // throws, naming the domain
   const BezierElement el = mesh_->element(static_cast<std::size_t>(e));
-  const double ih = 1.0 / el.du, iv = 1.0 / el.dv;
+  const double ih = 1.0 / el.length_u, iv = 1.0 / el.length_v;
   double bu[4], du[4], bv[4], dv[4];
   bernstein_d1((p.s - el.box.s0) * ih, bu, du);
   bernstein_d1((p.t - el.box.t0) * iv, bv, dv);

@@ -23,8 +23,9 @@ class SurfaceEvaluator {
   explicit SurfaceEvaluator(const BezierMesh& mesh) : mesh_(&mesh) {}
 
   // -- per element: the surface without a global chart ----------------------------------------
-  // Derivatives are with respect to the knot lengths along the patch's u and v (d/du / du,
-  // BezierElement), which on an element of the chart are d/ds and d/dt.
+  // Derivatives are with respect to the knot lengths along the patch's u and v ((d/du) /
+  // length_u, BezierElement), which on an element of the chart are d/ds and d/dt.
+  /// \pre 0 <= u, v <= 1 (outside, the patch's polynomial is extrapolated).
   /// \throw InvalidInput if the element does not exist.
   HomogeneousJet homogeneous(const SurfaceLocation& l) const;
   SurfaceDerivatives derivatives(const SurfaceLocation& l) const;

@@ -252,8 +252,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
                 ? static_cast<std::int32_t>(old)
                 : -2;
       }
-    rows_ = previous->rows_;  // reused terms keep their row indices
-    dense_ = previous->dense_;
+    rows_ = previous->rows_;  // reused terms keep their row indices (dense rows are copied below)
   }
 
   // Terms: each function on each element of its support, as a pair of 1-D rows. Two passes over
@@ -340,6 +339,12 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
               term_vertex_.begin() + term_begin_[e]);
     std::copy(previous->term_rows_.begin() + ob, previous->term_rows_.begin() + oe,
               term_rows_.begin() + term_begin_[e]);
+    // Dense rows: only those the kept terms use, so the pool does not grow with every edit.
+    for (std::uint32_t k = term_begin_[e]; k < term_begin_[e + 1]; ++k) {
+      if (term_rows_[k].t != kDense) continue;
+      dense_.push_back(previous->dense_[term_rows_[k].s]);
+      term_rows_[k].s = static_cast<std::uint32_t>(dense_.size() - 1);
+    }
   }
   parallel_for(boxes_.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t e = begin; e < end; ++e) {

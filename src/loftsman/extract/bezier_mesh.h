@@ -10,8 +10,10 @@
 /// The homogeneous Bezier points are Q^w_e = C_e^T P^w; the patch is always divided by its weight
 /// sum, so non-standard T-splines come out as the rational patches they are (algorithms.md 3.4).
 ///
-/// Every element is keyed by where it lies without a global chart: its T-mesh face and its
-/// rectangle in the face's frame (knots/face_frames.h), and it stores its operator in one of two
+/// Every element is keyed by where it lies on the T-mesh: its face and its rectangle in the
+/// face's frame (knots/face_frames.h). (Today the elements, their frames and their neighbours are
+/// still cut from the chart's grid of knot lines; cutting per face is the next step.) Each element
+/// stores its operator in one of two
 /// forms, chosen per element: the pair of 1-D Bernstein rows of each function (a tensor-product
 /// function restricted to a rectangle, the usual case and 8 numbers a term), or a dense 16-entry
 /// row (what the star-point layer produces, where the functions are not products). A surface
@@ -86,8 +88,8 @@ struct BezierElement {
   /// All Bezier weights are 1 (a standard T-spline with unit weights): no division needed.
   bool polynomial;
   const ElementFrame& frame;
-  /// The knot lengths of the patch's u and v sides: d/d(knot) = d/du / du.
-  double du, dv;
+  /// The knot lengths of the patch's u and v sides: d/d(knot) = (d/du) / length_u.
+  double length_u, length_v;
 };
 
 struct ExtractOptions {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <string>
 
 #include "loftsman/core/tolerances.h"
@@ -191,8 +192,16 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
 
   p.vertex_param.resize(nv);
   for (std::size_t i = 0; i < nv; ++i) p.vertex_param[i] = {s[i], t[i]};
-  p.s_tolerance = tol::kKnotRelative * range(s);
-  p.t_tolerance = tol::kKnotRelative * range(t);
+  // Knot values summed from an anchor round relative to their own size, which on a chart far from
+  // its origin (knots near 1e4 spanning 1.5) is more than the knot tolerance of the span.
+  auto magnitude = [](const std::vector<double>& x) {
+    auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    return std::max(std::abs(*lo), std::abs(*hi));
+  };
+  p.s_tolerance = std::max(tol::kKnotRelative * range(s),
+                           64 * std::numeric_limits<double>::epsilon() * magnitude(s));
+  p.t_tolerance = std::max(tol::kKnotRelative * range(t),
+                           64 * std::numeric_limits<double>::epsilon() * magnitude(t));
 
   p.bounds = {*std::min_element(s.begin(), s.end()), *std::max_element(s.begin(), s.end()),
               *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end())};
@@ -231,11 +240,9 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
 
 namespace {
 
-// The nearest of v[lo, hi) to x if within tol, else x.
-double nearest_within(const std::vector<double>& v, std::size_t lo, std::size_t hi, double x,
-                      double tol) {
-  auto it = std::lower_bound(v.begin() + static_cast<std::ptrdiff_t>(lo),
-                             v.begin() + static_cast<std::ptrdiff_t>(hi), x);
+// The nearest of the sorted v to x if within tol, else x.
+double nearest_within(const std::vector<double>& v, double x, double tol) {
+  auto it = std::lower_bound(v.begin(), v.end(), x);
   double best = x, dist = tol;
   if (it != v.end() && std::abs(*it - x) <= dist) {
     best = *it;
@@ -249,7 +256,7 @@ double nearest_within(const std::vector<double>& v, std::size_t lo, std::size_t 
 
 double Parameterization::snap(double x, Dir d) const {
   const std::vector<double>& v = is_s_dir(d) ? s_lines : t_lines;
-  return nearest_within(v, 0, v.size(), x, is_s_dir(d) ? s_tolerance : t_tolerance);
+  return nearest_within(v, x, is_s_dir(d) ? s_tolerance : t_tolerance);
 }
 
 double Parameterization::snap(double x, Dir d, std::size_t hint) const {

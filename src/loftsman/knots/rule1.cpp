@@ -188,8 +188,13 @@ class LocalRayCaster {
       bool through_vertex = false;
       for (std::size_t i = 0; i + 1 < side_.size(); ++i) {
         if (std::abs(coord(side_[i + 1]) - across) <= tol) {
-          hit(along_);
           at = m_.to_vertex(side_[i]);
+          // A star point stops the ray before it counts, as when the ray comes along an edge.
+          if (fan_at(at).is_star()) {
+            out.star = at;
+            return out;
+          }
+          hit(along_);
           ref = side_[i + 1];
           rel = turn(dir, -exit_dir);
           through_vertex = true;
