@@ -86,14 +86,16 @@ BezierElement SurfaceEvaluator::element(const SurfaceLocation& l) const {
   return mesh_->element(l.element);
 }
 
+void SurfaceEvaluator::outside(Param p) const {
+  const ParamBox b = mesh_->bounds();
+  throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) +
+                     ") is outside the surface's domain [" + fmt(b.s0) + ", " + fmt(b.s1) +
+                     "] x [" + fmt(b.t0) + ", " + fmt(b.t1) + "]");
+}
+
 SurfaceLocation SurfaceEvaluator::locate(Param p) const {
   const auto l = mesh_->locate(p);
-  if (!l) {
-    const ParamBox b = mesh_->bounds();
-    throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) +
-                       ") is outside the surface's domain [" + fmt(b.s0) + ", " + fmt(b.s1) +
-                       "] x [" + fmt(b.t0) + ", " + fmt(b.t1) + "]");
-  }
+  if (!l) outside(p);
   return *l;
 }
 
@@ -166,7 +168,7 @@ PointNormal SurfaceEvaluator::point_normal(Param p) const {
   // The hot path of scattered evaluation: the chart's element and its patch directly, without
   // forming the location.
   const std::int64_t e = mesh_->find(p);
-  if (e < 0) locate(p);  // throws, naming the domain
+  if (e < 0) outside(p);
   const BezierElement el = mesh_->element(static_cast<std::size_t>(e));
   const double ih = 1.0 / el.length_u, iv = 1.0 / el.length_v;
   double bu[4], du[4], bv[4], dv[4];

@@ -54,6 +54,8 @@ class SurfaceEvaluator {
 
  private:
   BezierElement element(const SurfaceLocation& l) const;
+  /// \throw InvalidInput naming p and the domain, always.
+  [[noreturn]] void outside(Param p) const;
   const BezierMesh* mesh_;
 };
 

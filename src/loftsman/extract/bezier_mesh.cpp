@@ -52,6 +52,14 @@ class RowTable {
   std::unordered_map<Key, std::uint32_t, Hash> index_;
 };
 
+// The dense operator row of a function whose 1-D rows on the element are rs and rt.
+std::array<double, 16> kronecker(const std::array<double, 4>& rs, const std::array<double, 4>& rt) {
+  std::array<double, 16> c;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) c[i + 4 * j] = rs[i] * rt[j];
+  return c;
+}
+
 // The element's face and its rectangle there: chart offsets from the face's corner 0 turned into
 // the face's frame, whose u axis runs in chart direction dir(halfedge(f)).
 ElementFrame element_frame(const TMesh& m, const Parameterization& par, FaceId f,
@@ -313,11 +321,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       const ParamBox& b = boxes_[e];
       const Rows r{row_for(srows, k.s, b.s0, b.s1), row_for(trows, k.t, b.t0, b.t1)};
       if (options_.dense_operators) {
-        std::array<double, 16> c;
-        for (int jj = 0; jj < 4; ++jj)
-          for (int ii = 0; ii < 4; ++ii) c[ii + 4 * jj] = rows_[r.s][ii] * rows_[r.t][jj];
         term_rows_[fill[e]] = {static_cast<std::uint32_t>(dense_.size()), kDense};
-        dense_.push_back(c);
+        dense_.push_back(kronecker(rows_[r.s], rows_[r.t]));
       } else {
         term_rows_[fill[e]] = r;
       }
@@ -445,15 +450,8 @@ std::span<const std::uint32_t> BezierMesh::support(VertexId v) const {
 std::vector<std::array<double, 16>> BezierMesh::operator_rows(std::size_t e) const {
   std::vector<std::array<double, 16>> out;
   for (std::uint32_t k = term_begin_[e]; k < term_begin_[e + 1]; ++k) {
-    if (term_rows_[k].t == kDense) {
-      out.push_back(dense_[term_rows_[k].s]);
-      continue;
-    }
-    std::array<double, 16> r;
-    for (int j = 0; j < 4; ++j)
-      for (int i = 0; i < 4; ++i)
-        r[i + 4 * j] = rows_[term_rows_[k].s][i] * rows_[term_rows_[k].t][j];
-    out.push_back(r);
+    const Rows& r = term_rows_[k];
+    out.push_back(r.t == kDense ? dense_[r.s] : kronecker(rows_[r.s], rows_[r.t]));
   }
   return out;
 }
