@@ -285,10 +285,11 @@ int run_sections(const SectionsOptions& o) {
       json pts = json::array();
       for (std::size_t k = 0; k < hb.branch.points.size(); ++k) {
         const SectionPoint& sp = hb.branch.points[k];
-        pts.push_back({sp.p.x, sp.p.y, sp.p.z, sp.st.s, sp.st.t});
+        const Param st = h.hull->mesh(hb.surface).chart_param(sp.at);
+        pts.push_back({sp.p.x, sp.p.y, sp.p.z, st.s, st.t});
         csv << '"' << c.name << "\"," << b << ",\"" << h.model.surfaces[hb.surface].name << "\","
             << (hb.mirrored ? 1 : 0) << "," << (hb.branch.closed ? 1 : 0) << "," << k << ","
-            << sp.p.x << "," << sp.p.y << "," << sp.p.z << "," << sp.st.s << "," << sp.st.t << "\n";
+            << sp.p.x << "," << sp.p.y << "," << sp.p.z << "," << st.s << "," << st.t << "\n";
         ++n_points;
       }
       ++n_branches;

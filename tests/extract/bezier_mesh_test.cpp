@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <set>
@@ -423,6 +424,43 @@ TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
           EXPECT_EQ(covered, 0.0);
       }
     EXPECT_GT(pieces, 2 * bm.n_elements());
+  }
+}
+
+// A walk across element sides is a straight line in the chart (knot lengths agree along shared
+// sides), and slides along the boundary of a rectangular domain: it ends where the step, clamped
+// to the domain, does.
+TEST(BezierMesh, WalkIsAStraightLineAcrossElements) {
+  std::mt19937 rng(31);
+  for (int c = 0; c < 4; ++c) {
+    const auto ts = testing::random_tmesh(rng, {.removals = 4 + c, .zero_intervals = c % 2 == 1});
+    ASSERT_TRUE(ts.has_value());
+    const BezierMesh bm(*ts);
+    const ParamBox dom = bm.bounds();
+    const double scale = std::max(dom.width(), dom.height());
+    std::uniform_real_distribution<double> unit(0, 1), span(-0.4, 0.4);
+    int crossed = 0, stopped_count = 0;
+    for (std::size_t e = 0; e < bm.n_elements(); ++e) {
+      const SurfaceLocation l(static_cast<std::uint32_t>(e), unit(rng), unit(rng));
+      const Param p = bm.chart_param(l);
+      const double ds = span(rng) * dom.width(), dt = span(rng) * dom.height();
+      const BezierElement el = bm.element(e);
+      bool stopped = false;
+      const SurfaceLocation w = bm.walk(l, ds / el.length_u, dt / el.length_v, &stopped);
+      const Param want{std::clamp(p.s + ds, dom.s0, dom.s1), std::clamp(p.t + dt, dom.t0, dom.t1)};
+      const Param got = bm.chart_param(w);
+      EXPECT_NEAR(got.s, want.s, 1e-12 * scale) << "element " << e;
+      EXPECT_NEAR(got.t, want.t, 1e-12 * scale) << "element " << e;
+      EXPECT_GE(w.u, 0.0);
+      EXPECT_LE(w.u, 1.0);
+      EXPECT_GE(w.v, 0.0);
+      EXPECT_LE(w.v, 1.0);
+      EXPECT_EQ(stopped, want.s != p.s + ds || want.t != p.t + dt) << "element " << e;
+      crossed += w.element != l.element;
+      stopped_count += stopped;
+    }
+    EXPECT_GT(crossed, static_cast<int>(bm.n_elements()) / 2);
+    EXPECT_GT(stopped_count, 0);
   }
 }
 

@@ -14,15 +14,16 @@ namespace {
 
 using testing::Wigley;
 
-// Every point is on the plane and on the surface (evaluated again at its (s, t) by the
-// reference evaluator) to 1e-9 of the model size.
-void expect_exact(const TSpline& ts, const Plane& pl, const std::vector<SectionBranch>& branches) {
+// Every point is on the plane and on the surface (evaluated again at the (s, t) of its location
+// by the reference evaluator) to 1e-9 of the model size.
+void expect_exact(const TSpline& ts, const BezierMesh& bm, const Plane& pl,
+                  const std::vector<SectionBranch>& branches) {
   DirectEvaluator de(ts);
   const double size = testing::max_coordinate(ts), tol = 1e-9 * size, ln = norm(pl.n);
   for (const SectionBranch& b : branches)
     for (const SectionPoint& sp : b.points) {
       EXPECT_LE(std::abs(dot(pl.n, sp.p.as_vec()) - pl.d) / ln, tol);
-      EXPECT_LE(distance(de.point(sp.st), sp.p), tol);
+      EXPECT_LE(distance(de.point(bm.chart_param(sp.at)), sp.p), tol);
     }
 }
 
@@ -38,7 +39,7 @@ TEST(Sections, WigleyStationsFollowTheClosedForm) {
       const auto br = plane_section(bm, pl);
       ASSERT_EQ(br.size(), 1u) << n << " " << x;
       EXPECT_FALSE(br[0].closed);
-      expect_exact(ts, pl, br);
+      expect_exact(ts, bm, pl, br);
       for (const SectionPoint& sp : br[0].points)
         EXPECT_NEAR(sp.p.y, testing::wigley_y(w, sp.p.x, sp.p.z), 1e-9 * 10);
       const Point3 a = br[0].points.front().p, b = br[0].points.back().p;
@@ -57,7 +58,7 @@ TEST(Sections, WigleyWaterlinesAndButtocks) {
   for (double z : {0.1, 0.6, 0.75}) {
     const auto br = plane_section(bm, plane_z(z));
     ASSERT_EQ(br.size(), 1u);
-    expect_exact(ts, plane_z(z), br);
+    expect_exact(ts, bm, plane_z(z), br);
     for (const SectionPoint& sp : br[0].points)
       EXPECT_NEAR(sp.p.y, testing::wigley_y(w, sp.p.x, z), 1e-9 * 10);
     // Stem to stern: the ends lie on the centre plane at x = -+L/2.
@@ -67,7 +68,7 @@ TEST(Sections, WigleyWaterlinesAndButtocks) {
   const auto bt = plane_section(bm, plane_y(0.55));
   ASSERT_EQ(bt.size(), 1u);  // one closed buttock: y > 0.55 only near (0, T), below the deck
   EXPECT_TRUE(bt[0].closed);
-  expect_exact(ts, plane_y(0.55), bt);
+  expect_exact(ts, bm, plane_y(0.55), bt);
   for (const SectionPoint& sp : bt[0].points)
     EXPECT_NEAR(sp.p.y, testing::wigley_y(w, sp.p.x, sp.p.z), 1e-9 * 10);
 }
@@ -80,7 +81,7 @@ TEST(Sections, BoxBargeStationsAndDiagonals) {
     BezierMesh bm(ts);
     for (const Plane& pl : {plane_x(13.0), Plane{{0, 0.6, 0.8}, 2.0}}) {
       const auto br = plane_section(bm, pl);
-      expect_exact(ts, pl, br);
+      expect_exact(ts, bm, pl, br);
       for (const SectionBranch& b : br) {
         EXPECT_FALSE(b.closed);
         // Straight: every point on the chord of the ends.
@@ -109,7 +110,7 @@ TEST(Sections, TangentialTouchAtAPointIsDegenerateOrEmpty) {
     DirectEvaluator de(ts);
     ASSERT_NEAR(de.point({0.5, 0.5}).z, 1.0, 1e-15);
     const auto touch = plane_section(bm, plane_z(1.0));
-    expect_exact(ts, plane_z(1.0), touch);
+    expect_exact(ts, bm, plane_z(1.0), touch);
     for (const SectionBranch& b : touch)
       for (const SectionPoint& sp : b.points) EXPECT_LE(distance(sp.p, {0, 0, 1}), 1e-6);
     EXPECT_TRUE(plane_section(bm, plane_z(1.0 + 1e-12)).empty());
@@ -117,7 +118,7 @@ TEST(Sections, TangentialTouchAtAPointIsDegenerateOrEmpty) {
     const auto loop = plane_section(bm, plane_z(0.99));
     ASSERT_EQ(loop.size(), 1u);
     EXPECT_TRUE(loop[0].closed);
-    expect_exact(ts, plane_z(0.99), loop);
+    expect_exact(ts, bm, plane_z(0.99), loop);
     for (const SectionPoint& sp : loop[0].points)
       EXPECT_NEAR(std::hypot(sp.p.x, sp.p.y), 0.1, 1e-12);
   }
@@ -136,7 +137,7 @@ TEST(Sections, TangentialTouchAlongALineStaysOnTheLine) {
         testing::separable_surface(f, testing::clamped_knots(n), testing::clamped_knots(3));
     BezierMesh bm(ts);
     const auto br = plane_section(bm, plane_z(1.0));
-    expect_exact(ts, plane_z(1.0), br);
+    expect_exact(ts, bm, plane_z(1.0), br);
     for (const SectionBranch& b : br)
       for (const SectionPoint& sp : b.points) EXPECT_LE(std::abs(sp.p.x), 1e-6);
   }
@@ -151,7 +152,7 @@ TEST(Sections, CentrePlaneGivesTheProfile) {
   BezierMesh bm(ts);
   const auto br = plane_section(bm, plane_y(0));
   ASSERT_EQ(br.size(), 1u);
-  expect_exact(ts, plane_y(0), br);
+  expect_exact(ts, bm, plane_y(0), br);
   const Point3 a = br[0].points.front().p, b = br[0].points.back().p;
   EXPECT_NEAR(std::abs(a.x), 5, 1e-12);
   EXPECT_NEAR(std::abs(b.x), 5, 1e-12);
@@ -180,11 +181,11 @@ TEST(Sections, CreaseAtTripleKnot) {
   for (const Plane& pl : {plane_y(1.0), Plane{{0.3, 1, 0.2}, 1.2}}) {
     const auto br = plane_section(bm, pl);
     ASSERT_EQ(br.size(), 1u);
-    expect_exact(ts, pl, br);
+    expect_exact(ts, bm, pl, br);
     bool crease = false;
     for (const SectionPoint& sp : br[0].points) {
       EXPECT_NEAR(sp.p.z, std::abs(sp.p.x - 1), 1e-12);
-      crease |= sp.st.s == 1.0;
+      crease |= std::abs(bm.chart_param(sp.at).s - 1.0) <= 1e-14;  // to rounding
     }
     EXPECT_TRUE(crease);
   }
@@ -204,18 +205,53 @@ TEST(Sections, RandomRationalTMeshesAreExact) {
     for (const Plane& pl :
          {plane_x(1.1), plane_y(0.9), Plane{{0.3, -0.4, 1.0}, 0.2}, plane_z(0.3)}) {
       const auto br = plane_section(bm, pl);
-      expect_exact(*ts, pl, br);
+      expect_exact(*ts, bm, pl, br);
       for (const SectionBranch& b : br) {
         points += static_cast<int>(b.points.size());
         if (b.closed) continue;
         for (const SectionPoint* sp : {&b.points.front(), &b.points.back()}) {
+          const Param st = bm.chart_param(sp->at);
           const bool on_boundary =
-              sp->st.s == dom.s0 || sp->st.s == dom.s1 || sp->st.t == dom.t0 || sp->st.t == dom.t1;
-          EXPECT_TRUE(on_boundary) << sp->st.s << " " << sp->st.t;
+              st.s == dom.s0 || st.s == dom.s1 || st.t == dom.t0 || st.t == dom.t1;
+          EXPECT_TRUE(on_boundary) << st.s << " " << st.t;
         }
       }
     }
     EXPECT_GT(points, 0);
+  }
+}
+
+// Fine and coarse cell grids on neighbouring elements (the step small, the cells per element
+// capped low, so elements of different sizes get different grids along their shared sides): the
+// nodes of both grids are shared along each side, so no branch breaks where elements meet, at
+// T-junctions or not; every branch is closed or ends on the domain boundary.
+TEST(Sections, BranchesContinueAcrossElementSides) {
+  std::mt19937 rng(23);
+  for (int c = 0; c < 6; ++c) {
+    auto ts = testing::random_tmesh(rng, {.removals = 4 + c, .zero_intervals = c % 3 == 2});
+    ASSERT_TRUE(ts.has_value());
+    BezierMesh bm(*ts);
+    const ParamBox dom = bm.bounds();
+    const double size = testing::max_coordinate(*ts);
+    int crossings = 0;
+    for (const SectionOptions& o : {SectionOptions{.max_step = size / 300, .max_cells_per_patch = 7},
+                                    SectionOptions{.max_step = size / 40, .max_cells_per_patch = 3}})
+      for (const Plane& pl : {plane_x(0.9), Plane{{0.5, 0.3, -1.0}, -0.2}, plane_z(0.25)}) {
+        const auto br = plane_section(bm, pl, o);
+        expect_exact(*ts, bm, pl, br);
+        for (const SectionBranch& b : br) {
+          for (std::size_t k = 0; k + 1 < b.points.size(); ++k)
+            crossings += b.points[k].at.element != b.points[k + 1].at.element;
+          if (b.closed) continue;
+          for (const SectionPoint* sp : {&b.points.front(), &b.points.back()}) {
+            const Param st = bm.chart_param(sp->at);
+            EXPECT_TRUE(st.s == dom.s0 || st.s == dom.s1 || st.t == dom.t0 || st.t == dom.t1)
+                << "case " << c << ": a branch ends inside the domain at " << st.s << " "
+                << st.t;
+          }
+        }
+      }
+    EXPECT_GT(crossings, 10);
   }
 }
 

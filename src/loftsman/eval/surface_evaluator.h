@@ -21,6 +21,7 @@ class SurfaceEvaluator {
  public:
   /// Keeps a reference: the mesh must outlive the evaluator; patch updates are seen at once.
   explicit SurfaceEvaluator(const BezierMesh& mesh) : mesh_(&mesh) {}
+  const BezierMesh& mesh() const { return *mesh_; }
 
   // -- per element: the surface without a global chart ----------------------------------------
   // Derivatives are with respect to the knot lengths along the patch's u and v ((d/du) /

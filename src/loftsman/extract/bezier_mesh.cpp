@@ -522,4 +522,63 @@ std::vector<SideNeighbour> BezierMesh::neighbours(std::size_t e, int k) const {
   return runs;
 }
 
+SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double dv,
+                                 bool* stopped) const {
+  if (stopped) *stopped = false;
+  SurfaceLocation l = start;
+  // Each hop crosses one side; a step longer than a few elements is not what Newton asks for.
+  for (int hop = 0; hop < 256; ++hop) {
+    const double u1 = l.u + du, v1 = l.v + dv;
+    if (u1 >= 0 && u1 <= 1 && v1 >= 0 && v1 <= 1) return {l.element, u1, v1};
+    // The side the step leaves through first, and the fraction of the step up to it.
+    double tau = 1;
+    int side = -1;
+    auto exit = [&](double t, int k) {
+      if (t < tau || side < 0) {
+        tau = t;
+        side = k;
+      }
+    };
+    if (u1 > 1) exit((1 - l.u) / du, 1);
+    if (u1 < 0) exit(-l.u / du, 3);
+    if (v1 > 1) exit((1 - l.v) / dv, 2);
+    if (v1 < 0) exit(-l.v / dv, 0);
+    tau = std::clamp(tau, 0.0, 1.0);
+    double u = std::clamp(l.u + tau * du, 0.0, 1.0), v = std::clamp(l.v + tau * dv, 0.0, 1.0);
+    if (side == 0) v = 0;
+    if (side == 1) u = 1;
+    if (side == 2) v = 1;
+    if (side == 3) u = 0;
+    const double ru = (1 - tau) * du, rv = (1 - tau) * dv;
+    const double x = side == 0 ? u : side == 1 ? v : side == 2 ? 1 - u : 1 - v;
+    const SideNeighbour* next = nullptr;
+    const std::vector<SideNeighbour> nb = neighbours(l.element, side);
+    for (const SideNeighbour& n : nb)
+      if (n.from <= x && x <= n.to) next = &n;
+    l = {l.element, u, v};
+    if (!next) {  // the domain boundary: keep only the part of the step along it
+      if (stopped) *stopped = true;
+      du = side % 2 == 0 ? ru : 0;
+      dv = side % 2 == 0 ? 0 : rv;
+      if (du == 0 && dv == 0) return l;
+      continue;
+    }
+    // The rest of the step along this side and out through it, in knot lengths.
+    const double lu = boxes_[l.element].width(), lv = boxes_[l.element].height();
+    const double along = side == 0 ? ru * lu : side == 1 ? rv * lv : side == 2 ? -ru * lu : -rv * lv;
+    const double out = side == 0 ? -rv * lv : side == 1 ? ru * lu : side == 2 ? rv * lv : -ru * lu;
+    // The neighbour's side runs the other way; "out" of this element is "in" to that one.
+    const int k = next->side;
+    const double y = next->their_from +
+                     (x - next->from) * (next->their_to - next->their_from) / (next->to - next->from);
+    const auto uv = side_point(k, std::clamp(y, 0.0, 1.0));
+    const double mu = boxes_[next->element].width(), mv = boxes_[next->element].height();
+    const double a = -along, in = out;
+    du = k == 0 ? a / mu : k == 1 ? -in / mu : k == 2 ? -a / mu : in / mu;
+    dv = k == 0 ? in / mv : k == 1 ? a / mv : k == 2 ? -in / mv : -a / mv;
+    l = {next->element, uv[0], uv[1]};
+  }
+  return l;
+}
+
 }  // namespace loftsman

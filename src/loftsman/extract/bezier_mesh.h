@@ -171,6 +171,12 @@ class BezierMesh {
   /// True if side k of element e lies on the boundary of the surface's domain: no neighbour
   /// covers its middle.
   bool is_boundary_side(std::size_t e, int k) const;
+  /// The location reached from l by the step (du, dv) in l's patch coordinates, carried across
+  /// element sides into the neighbours (as a straight line in knot lengths, which agree along a
+  /// shared side). Where the step meets the domain boundary, it slides along it (the part across
+  /// the boundary is dropped), as clamping to the domain would; `stopped`, if given, says so.
+  SurfaceLocation walk(const SurfaceLocation& l, double du, double dv,
+                       bool* stopped = nullptr) const;
   std::span<const ParamBox> boxes() const { return boxes_; }
   ParamBox bounds() const { return bounds_; }
   ExtractStats stats() const;
@@ -180,10 +186,10 @@ class BezierMesh {
   std::int64_t find(Param p) const;
   /// The same as a surface location; nullopt outside the domain.
   std::optional<SurfaceLocation> locate(Param p) const;
-  /// The chart parameter of a location.
+  /// The chart parameter of a location (exactly the box's sides at u, v = 0 and 1).
   Param chart_param(const SurfaceLocation& l) const {
     const ParamBox& b = boxes_[l.element];
-    return {b.s0 + l.u * b.width(), b.t0 + l.v * b.height()};
+    return {(1 - l.u) * b.s0 + l.u * b.s1, (1 - l.v) * b.t0 + l.v * b.t1};
   }
 
   /// The grid of all knot-line values (s and t) the elements are made of: every element is a union

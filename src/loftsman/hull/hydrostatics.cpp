@@ -48,7 +48,7 @@ double oriented_integral(const HullEval& he, const Plane& plane, const Vec3& m,
   if (b.points.size() < 2) return 0;
   const SurfaceEvaluator& ev = he.ev[hb.surface];
   const double sigma = he.hull.orientation(hb.surface);
-  // Orientation from the longest segment's midpoint (in parameters).
+  // Orientation from the longest segment's midpoint.
   std::size_t best = 0;
   double blen = -1;
   const std::size_t nseg = b.closed ? b.points.size() : b.points.size() - 1;
@@ -62,8 +62,7 @@ double oriented_integral(const HullEval& he, const Plane& plane, const Vec3& m,
   if (!(blen > 0)) return 0;
   const SectionPoint& pa = b.points[best];
   const SectionPoint& pb = b.points[(best + 1) % b.points.size()];
-  const SurfaceDerivatives d =
-      ev.derivatives({0.5 * (pa.st.s + pb.st.s), 0.5 * (pa.st.t + pb.st.t)});
+  const SurfaceDerivatives d = ev.derivatives(between(pa, pb, 0.5));
   Vec3 nout = cross(d.ds, d.dt) * sigma;
   if (hb.mirrored) nout = flip(nout);
   const double sign = dot(cross(pb.p - pa.p, m), nout) >= 0 ? 1.0 : -1.0;
@@ -156,7 +155,7 @@ double station_area(const HullModel& hull, const Waterplane& w, double x,
     const SurfaceEvaluator& ev = he.ev[hb.surface];
     auto crossing = [&](const SectionPoint& p, const SectionPoint& q) {
       const double zp = zeta(p.p), zq = zeta(q.p), f = zp / (zp - zq);
-      const Param guess{p.st.s + f * (q.st.s - p.st.s), p.st.t + f * (q.st.t - p.st.t)};
+      const SurfaceLocation guess = between(p, q, f);
       SectionPoint r;
       const Plane st = hb.mirrored ? flip(station) : station,
                   wa = hb.mirrored ? flip(water) : water;

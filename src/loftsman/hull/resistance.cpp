@@ -213,8 +213,8 @@ HoltropParticulars measure_holtrop_particulars(const HullModel& hull, double dra
       if ((a.p.z < draft) == (b.p.z < draft)) continue;
       const double f = (draft - a.p.z) / (b.p.z - a.p.z);
       SectionPoint sp;
-      const Param guess{a.st.s + f * (b.st.s - a.st.s), a.st.t + f * (b.st.t - a.st.t)};
-      if (!intersect_two_planes(ev, plane_x(x1), plane_z(draft), guess, sp, 1e-13 * hull.size()))
+      if (!intersect_two_planes(ev, plane_x(x1), plane_z(draft), between(a, b, f), sp,
+                                1e-13 * hull.size()))
         sp.p = a.p + (b.p - a.p) * f;
       y1 = std::max(y1, std::abs(sp.p.y));
     }

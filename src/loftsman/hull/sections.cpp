@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <tuple>
 #include <unordered_map>
 
 #include "loftsman/core/errors.h"
@@ -55,6 +57,29 @@ std::array<double, 2> polygon_extent(const BezierPatch& q) {
   return ext;
 }
 
+// A node of the cell grids: a point where f is evaluated once, so every cell that has it agrees
+// on its sign.
+struct Node {
+  SurfaceLocation at;
+  double f = 0;
+  int point = -1;  // its SectionPoint, once one is asked for
+};
+
+// A node on an element side, in that element's coordinates.
+struct SideEntry {
+  double x;  // position along the side, in [0, 1]
+  int node;
+};
+
+// The interior nodes of a piece of side shared by two elements, at positions along the owner's
+// side (the element with the lower id) and along the other's.
+struct PieceNode {
+  double x_owner, x_other;
+  int node;
+};
+
+constexpr double kSameNode = 1e-10;  // positions along a side closer than this are one node
+
 class Sectioner {
  public:
   Sectioner(const BezierMesh& mesh, const Plane& plane, const SectionOptions& o)
@@ -66,53 +91,42 @@ class Sectioner {
 
   std::vector<SectionBranch> run() {
     classify_elements();
-    build_grid();
-    march();
-    boundary_in_plane();
+    for (std::uint32_t e : refined_) join_corners(e);
+    for (std::uint32_t e : refined_)
+      if (crossing_[e]) march(e);
+    for (std::uint32_t e : refined_) boundary_in_plane(e);
     return chains();
   }
 
  private:
-  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  struct Sides {
+    std::array<std::vector<SideNeighbour>, 4> pieces;  // neighbours along each side
+    std::array<std::vector<SideEntry>, 4> nodes;       // every node on each side, in order
+    std::array<std::vector<int>, 4> grid;  // index into nodes of the element's own grid nodes
+    bool listed = false;
+  };
 
   void classify_elements() {
     const std::size_t ne = mesh_.n_elements();
     crossing_.assign(ne, 0);
-    refine_.assign(ne, 0);
-    const auto& sl = mesh_.s_lines();
-    const auto& tl = mesh_.t_lines();
-    ks_.assign(sl.size() - 1, 1);
-    kt_.assign(tl.size() - 1, 1);
+    ku_.assign(ne, 1);
+    kv_.assign(ne, 1);
     for (std::size_t e = 0; e < ne; ++e) {
-      const BezierElement el = mesh_.element(e);
-      const ScalarNet c = plane_net(el.patch, plane_.n, plane_.d);
+      const BezierPatch& q = mesh_.element(e).patch;
+      const ScalarNet c = plane_net(q, plane_.n, plane_.d);
       const auto [mn, mx] = std::minmax_element(c.begin(), c.end());
       // Within the tolerance of touching counts: rounding makes the nodes on a knot line that
       // lies in the plane fall on either side, and the cells on both sides must join them.
       double wmax = 0;
-      for (const HPoint& h : el.patch) wmax = std::max(wmax, std::abs(h.w));
+      for (const HPoint& h : q) wmax = std::max(wmax, std::abs(h.w));
       crossing_[e] = *mn < tol_ * wmax && *mx >= -tol_ * wmax;
       bool in_plane_side = false;
-      for (int side = 0; side < 4; ++side) in_plane_side |= side_in_plane(el.patch, c, side);
-      refine_[e] = crossing_[e] || in_plane_side;
-      if (!refine_[e]) continue;
-      const auto ext = polygon_extent(el.patch);
-      const int i0 = mesh_.s_locator().index(el.box.s0), i1 = mesh_.s_locator().index(el.box.s1);
-      const int j0 = mesh_.t_locator().index(el.box.t0), j1 = mesh_.t_locator().index(el.box.t1);
-      for (int i = i0; i < i1; ++i) {
-        const double frac =
-            (sl[static_cast<std::size_t>(i) + 1] - sl[static_cast<std::size_t>(i)]) /
-            el.box.width();
-        ks_[static_cast<std::size_t>(i)] =
-            std::max(ks_[static_cast<std::size_t>(i)], cells(ext[0] * frac));
-      }
-      for (int j = j0; j < j1; ++j) {
-        const double frac =
-            (tl[static_cast<std::size_t>(j) + 1] - tl[static_cast<std::size_t>(j)]) /
-            el.box.height();
-        kt_[static_cast<std::size_t>(j)] =
-            std::max(kt_[static_cast<std::size_t>(j)], cells(ext[1] * frac));
-      }
+      for (int side = 0; side < 4; ++side) in_plane_side |= side_in_plane(q, c, side);
+      if (!crossing_[e] && !in_plane_side) continue;
+      const auto ext = polygon_extent(q);
+      ku_[e] = cells(ext[0]);
+      kv_[e] = cells(ext[1]);
+      refined_.push_back(static_cast<std::uint32_t>(e));
     }
   }
 
@@ -126,7 +140,7 @@ class Sectioner {
   // tolerance (scaled by the weights): that whole side lies in the plane.
   bool side_in_plane(const BezierPatch& q, const ScalarNet& c, int side) const {
     for (int k = 0; k < 4; ++k) {
-      const int idx = side == 0 ? k : side == 1 ? 3 + 4 * k : side == 2 ? k + 12 : 4 * k;
+      const int idx = side == 0 ? k : side == 1 ? 3 + 4 * k : side == 2 ? 15 - k : 12 - 4 * k;
       if (std::abs(c[static_cast<std::size_t>(idx)]) >
           tol_ * std::abs(q[static_cast<std::size_t>(idx)].w))
         return false;
@@ -134,61 +148,304 @@ class Sectioner {
     return true;
   }
 
-  void build_grid() {
-    auto fill = [](const std::vector<double>& lines, const std::vector<int>& k,
-                   std::vector<double>& v, std::vector<int>& cell) {
-      for (std::size_t i = 0; i + 1 < lines.size(); ++i)
-        for (int m = 0; m < k[i]; ++m) {
-          v.push_back(m == 0 ? lines[i] : lines[i] + (lines[i + 1] - lines[i]) * m / k[i]);
-          cell.push_back(static_cast<int>(i));
+  // Cells of element e along side k (sides 0 and 2 run along u); 1 for an element not refined,
+  // which has no grid nodes inside its sides.
+  int side_cells(std::uint32_t e, int k) const { return k % 2 == 0 ? ku_[e] : kv_[e]; }
+
+  Sides& sides(std::uint32_t e) {
+    auto [it, fresh] = sides_.try_emplace(e);
+    if (fresh)
+      for (int k = 0; k < 4; ++k) it->second.pieces[static_cast<std::size_t>(k)] = mesh_.neighbours(e, k);
+    return it->second;
+  }
+
+  // -- corners: the points where element sides end are one node for every element there ----------
+
+  static std::uint64_t slot(std::uint32_t e, int corner) { return 4 * std::uint64_t{e} + static_cast<std::uint64_t>(corner); }
+
+  std::uint64_t find(std::uint64_t s) {
+    auto it = parent_.find(s);
+    if (it == parent_.end() || it->second == s) return s;
+    const std::uint64_t r = find(it->second);
+    parent_[s] = r;
+    return r;
+  }
+  void unite(std::uint64_t a, std::uint64_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+  // The corner slots at the two ends of a piece of side k of e: e's own corner where the piece
+  // starts or ends at the side's end, the neighbour's where its side ends there; UINT64_MAX for
+  // neither (not possible for sides of rectangles).
+  static std::array<std::uint64_t, 2> end_slots(std::uint32_t e, int k, const SideNeighbour& n,
+                                                bool theirs) {
+    constexpr std::uint64_t kNone = UINT64_MAX;
+    std::array<std::uint64_t, 2> s{kNone, kNone};
+    if (!theirs) {
+      if (n.from == 0) s[0] = slot(e, k);
+      if (n.to == 1) s[1] = slot(e, (k + 1) % 4);
+    } else {
+      if (n.their_from == 1) s[0] = slot(n.element, (n.side + 1) % 4);
+      if (n.their_to == 0) s[1] = slot(n.element, n.side);
+    }
+    return s;
+  }
+
+  void join_corners(std::uint32_t e) {
+    Sides& sd = sides(e);
+    for (int k = 0; k < 4; ++k) {
+      const auto& ps = sd.pieces[static_cast<std::size_t>(k)];
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        const auto mine = end_slots(e, k, ps[i], false), theirs = end_slots(e, k, ps[i], true);
+        for (int end = 0; end < 2; ++end)
+          if (mine[end] != UINT64_MAX && theirs[end] != UINT64_MAX) unite(mine[end], theirs[end]);
+        // Two neighbours meeting on this side (a T-junction) share the point between them.
+        if (i + 1 < ps.size() && ps[i].to == ps[i + 1].from) {
+          const auto next = end_slots(e, k, ps[i + 1], true);
+          if (theirs[1] != UINT64_MAX && next[0] != UINT64_MAX) unite(theirs[1], next[0]);
         }
-      v.push_back(lines.back());
+      }
+    }
+  }
+
+  int new_node(const SurfaceLocation& at) {
+    nodes_.push_back({at, plane_value(plane_, ev_.point(at)), -1});
+    return static_cast<int>(nodes_.size()) - 1;
+  }
+
+  int corner_node(std::uint64_t s) {
+    const std::uint64_t r = find(s);
+    auto it = corner_nodes_.find(r);
+    if (it != corner_nodes_.end()) return it->second;
+    const auto uv = side_point(static_cast<int>(s % 4), 0);
+    const int id = new_node({static_cast<std::uint32_t>(s / 4), uv[0], uv[1]});
+    corner_nodes_.emplace(r, id);
+    return id;
+  }
+
+  // -- the nodes along each side ------------------------------------------------------------------
+
+  // Interior nodes of the piece n of side k of e, shared with the element beyond; in e's order.
+  std::vector<SideEntry> piece_nodes(std::uint32_t e, int k, const SideNeighbour& n) {
+    const bool owner = e < n.element;
+    const auto key = owner ? std::make_tuple(e, k, n.element, n.side)
+                           : std::make_tuple(n.element, n.side, e, k);
+    auto it = pieces_.find(key);
+    if (it == pieces_.end()) {
+      // Built by the owner's view of the piece: its grid positions and the other's, mapped.
+      const std::uint32_t a = owner ? e : n.element, b = owner ? n.element : e;
+      const int ka = owner ? k : n.side, kb = owner ? n.side : k;
+      const double fa = owner ? n.from : n.their_to, ta = owner ? n.to : n.their_from;
+      const double fb = owner ? n.their_from : n.to, tb = owner ? n.their_to : n.from;
+      auto to_b = [&](double x) { return fb + (x - fa) * (tb - fb) / (ta - fa); };
+      auto to_a = [&](double y) { return fa + (y - fb) * (ta - fa) / (tb - fb); };
+      std::vector<PieceNode> v;
+      const double eps = kSameNode * std::max(ta - fa, 1e-300);
+      const int na = side_cells(a, ka), nb = side_cells(b, kb);
+      for (int m = 1; m < na; ++m) {
+        const double x = static_cast<double>(m) / na;
+        if (x > fa + eps && x < ta - eps) v.push_back({x, to_b(x), -1});
+      }
+      for (int m = 1; m < nb; ++m) {
+        const double y = static_cast<double>(m) / nb;
+        const double x = to_a(y);
+        if (x > fa + eps && x < ta - eps) v.push_back({x, y, -2});
+      }
+      std::sort(v.begin(), v.end(),
+                [](const PieceNode& p, const PieceNode& q) { return p.x_owner < q.x_owner; });
+      std::vector<PieceNode> merged;
+      for (const PieceNode& p : v) {
+        if (!merged.empty() && p.x_owner - merged.back().x_owner <= eps) {
+          // One node: each side keeps its own exact grid position.
+          if (p.node == -1) merged.back().x_owner = p.x_owner;
+          if (p.node == -2) merged.back().x_other = p.x_other;
+          continue;
+        }
+        merged.push_back(p);
+      }
+      for (PieceNode& p : merged) {
+        const auto uv = side_point(ka, p.x_owner);
+        p.node = new_node({a, uv[0], uv[1]});
+      }
+      it = pieces_.emplace(key, std::move(merged)).first;
+    }
+    std::vector<SideEntry> out;
+    out.reserve(it->second.size());
+    for (const PieceNode& p : it->second) out.push_back({owner ? p.x_owner : p.x_other, p.node});
+    if (!owner) std::reverse(out.begin(), out.end());
+    return out;
+  }
+
+  void list_sides(std::uint32_t e) {
+    Sides& sd = sides(e);
+    if (sd.listed) return;
+    sd.listed = true;
+    for (int k = 0; k < 4; ++k) {
+      const int n = side_cells(e, k);
+      std::vector<SideEntry>& list = sd.nodes[static_cast<std::size_t>(k)];
+      auto gap = [&](double from, double to) {  // own grid nodes strictly between, no neighbour
+        for (int m = 1; m < n; ++m) {
+          const double x = static_cast<double>(m) / n;
+          if (x > from + kSameNode && x < to - kSameNode) {
+            const auto uv = side_point(k, x);
+            list.push_back({x, new_node({e, uv[0], uv[1]})});
+          }
+        }
+      };
+      auto push = [&](double x, int node) {
+        if (list.empty() || list.back().node != node) list.push_back({x, node});
+      };
+      push(0, corner_node(slot(e, k)));
+      double cursor = 0;
+      for (const SideNeighbour& p : sd.pieces[static_cast<std::size_t>(k)]) {
+        gap(cursor, p.from);
+        const auto mine = end_slots(e, k, p, false), theirs = end_slots(e, k, p, true);
+        auto end_node = [&](int end, double x) {
+          const std::uint64_t s = mine[end] != UINT64_MAX ? mine[end] : theirs[end];
+          if (s != UINT64_MAX) return corner_node(s);
+          const auto uv = side_point(k, x);
+          return new_node({e, uv[0], uv[1]});
+        };
+        push(p.from, end_node(0, p.from));
+        for (const SideEntry& s : piece_nodes(e, k, p)) list.push_back(s);
+        push(p.to, end_node(1, p.to));
+        cursor = p.to;
+      }
+      gap(cursor, 1);
+      push(1, corner_node(slot(e, (k + 1) % 4)));
+      // Where the element's own grid nodes are in the list: the nearest entries.
+      std::vector<int>& grid = sd.grid[static_cast<std::size_t>(k)];
+      grid.assign(static_cast<std::size_t>(n) + 1, 0);
+      std::size_t i = 0;
+      for (int m = 0; m <= n; ++m) {
+        const double x = static_cast<double>(m) / n;
+        while (i + 1 < list.size() && std::abs(list[i + 1].x - x) <= std::abs(list[i].x - x)) ++i;
+        grid[static_cast<std::size_t>(m)] = static_cast<int>(i);
+      }
+    }
+  }
+
+  // -- marching -------------------------------------------------------------------------------------
+
+  struct LoopNode {
+    int node;
+    double u, v;
+  };
+
+  // Side k's entries from own grid index m0 to m1 (exclusive), in e's (u, v).
+  void append_side(std::vector<LoopNode>& loop, const Sides& sd, int k, int m0, int m1) const {
+    const auto& list = sd.nodes[static_cast<std::size_t>(k)];
+    const auto& grid = sd.grid[static_cast<std::size_t>(k)];
+    for (int i = grid[static_cast<std::size_t>(m0)]; i < grid[static_cast<std::size_t>(m1)]; ++i) {
+      const auto uv = side_point(k, list[static_cast<std::size_t>(i)].x);
+      loop.push_back({list[static_cast<std::size_t>(i)].node, uv[0], uv[1]});
+    }
+  }
+
+  void march(std::uint32_t e) {
+    list_sides(e);
+    const Sides& sd = sides_.at(e);
+    const int ku = ku_[e], kv = kv_[e];
+    // The element's interior grid nodes.
+    std::vector<int> inner(static_cast<std::size_t>((ku + 1) * (kv + 1)), -1);
+    auto grid_node = [&](int a, int b) {
+      auto side_node = [&](int k, int m) {
+        return sd.nodes[static_cast<std::size_t>(k)][static_cast<std::size_t>(
+                                                         sd.grid[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)])]
+            .node;
+      };
+      if (b == 0) return side_node(0, a);
+      if (a == ku) return side_node(1, b);
+      if (b == kv) return side_node(2, ku - a);
+      if (a == 0) return side_node(3, kv - b);
+      int& id = inner[static_cast<std::size_t>(a + (ku + 1) * b)];
+      if (id < 0) id = new_node({e, static_cast<double>(a) / ku, static_cast<double>(b) / kv});
+      return id;
     };
-    fill(mesh_.s_lines(), ks_, s_, s_cell_);
-    fill(mesh_.t_lines(), kt_, t_, t_cell_);
-    ns_ = s_.size();
-    h_.assign(ns_ * t_.size(), kNaN);
+    std::vector<LoopNode> loop;
+    std::vector<int> cuts;
+    for (int b = 0; b < kv; ++b)
+      for (int a = 0; a < ku; ++a) {
+        const double u0 = static_cast<double>(a) / ku, u1 = static_cast<double>(a + 1) / ku;
+        const double v0 = static_cast<double>(b) / kv, v1 = static_cast<double>(b + 1) / kv;
+        // The cell's boundary counter-clockwise, with every side node on element sides.
+        loop.clear();
+        if (b == 0)
+          append_side(loop, sd, 0, a, a + 1);
+        else
+          loop.push_back({grid_node(a, b), u0, v0});
+        if (a + 1 == ku)
+          append_side(loop, sd, 1, b, b + 1);
+        else
+          loop.push_back({grid_node(a + 1, b), u1, v0});
+        if (b + 1 == kv)
+          append_side(loop, sd, 2, ku - a - 1, ku - a);
+        else
+          loop.push_back({grid_node(a + 1, b + 1), u1, v1});
+        if (a == 0)
+          append_side(loop, sd, 3, kv - b - 1, kv - b);
+        else
+          loop.push_back({grid_node(a, b + 1), u0, v1});
+        // Edges where the sign changes (zero counts as positive), in order round the loop.
+        const std::size_t nl = loop.size();
+        cuts.clear();
+        for (std::size_t i = 0; i < nl; ++i)
+          if (negative(loop[i]) != negative(loop[(i + 1) % nl])) cuts.push_back(static_cast<int>(i));
+        if (cuts.empty()) continue;
+        auto root = [&](int i) {
+          return edge_root(e, loop[static_cast<std::size_t>(i)],
+                           loop[(static_cast<std::size_t>(i) + 1) % nl]);
+        };
+        if (cuts.size() == 2) {
+          link(root(cuts[0]), root(cuts[1]));
+          continue;
+        }
+        // Several crossings: the region of the centre's sign runs through the cell, so each arc
+        // of the other sign is cut off by the two crossings at its ends.
+        const bool centre =
+            plane_value(plane_, ev_.point({e, 0.5 * (u0 + u1), 0.5 * (v0 + v1)})) < 0;
+        const std::size_t nc = cuts.size();
+        for (std::size_t j = 0; j < nc; ++j) {
+          const LoopNode& after = loop[(static_cast<std::size_t>(cuts[j]) + 1) % nl];
+          if (negative(after) != centre) link(root(cuts[j]), root(cuts[(j + 1) % nc]));
+        }
+      }
   }
 
-  std::int32_t element_of_cell(std::size_t a, std::size_t b) const {
-    return mesh_.cell_element(static_cast<std::size_t>(s_cell_[a]),
-                              static_cast<std::size_t>(t_cell_[b]));
-  }
+  bool negative(const LoopNode& n) const { return nodes_[static_cast<std::size_t>(n.node)].f < 0; }
 
-  double h(std::size_t a, std::size_t b) {
-    double& v = h_[a + ns_ * b];
-    if (std::isnan(v)) v = plane_value(plane_, ev_.point({s_[a], t_[b]}));
-    return v;
-  }
-
-  // The root on the grid edge from node (a, b) along s (vertical = false) or t.
-  int edge_root(std::size_t a, std::size_t b, bool along_t) {
-    const std::int64_t id = 2 * static_cast<std::int64_t>(a + ns_ * b) + (along_t ? 1 : 0);
-    auto it = edge_roots_.find(id);
+  // The root on the cell edge from node p to node q of element e; one point per edge, whichever
+  // element asks.
+  int edge_root(std::uint32_t e, const LoopNode& p, const LoopNode& q) {
+    const std::uint64_t key = (std::uint64_t{static_cast<std::uint32_t>(std::min(p.node, q.node))} << 32) |
+                              static_cast<std::uint32_t>(std::max(p.node, q.node));
+    auto it = edge_roots_.find(key);
     if (it != edge_roots_.end()) return it->second;
-    const std::size_t a1 = along_t ? a : a + 1, b1 = along_t ? b + 1 : b;
-    const Param p0{s_[a], t_[b]}, p1{s_[a1], t_[b1]};
-    const double f0 = h(a, b), f1 = h(a1, b1);
-    Param root;
+    const double f0 = nodes_[static_cast<std::size_t>(p.node)].f,
+                 f1 = nodes_[static_cast<std::size_t>(q.node)].f;
+    SurfaceLocation root;
     if (f0 == 0)
-      root = p0;
+      root = {e, p.u, p.v};
     else if (f1 == 0)
-      root = p1;
+      root = {e, q.u, q.v};
     else
-      root = solve_edge(p0, p1, f0);
+      root = solve_edge(e, p, q, f0);
     points_.push_back({ev_.point(root), root});
     adjacency_.push_back({-1, -1});
     const int idx = static_cast<int>(points_.size()) - 1;
-    edge_roots_.emplace(id, idx);
+    edge_roots_.emplace(key, idx);
     return idx;
   }
 
-  // Safeguarded Newton on f(l) = n.S(p0 + l (p1 - p0)) - d, l in [0, 1], f(0) = f0 and f(1) of
-  // the other sign.
-  Param solve_edge(const Param& p0, const Param& p1, double f0) {
+  // Safeguarded Newton on f(l) = n.S(p + l (q - p)) - d, l in [0, 1], f(0) = f0 and f(1) of the
+  // other sign.
+  SurfaceLocation solve_edge(std::uint32_t e, const LoopNode& p, const LoopNode& q, double f0) {
+    const BezierElement el = mesh_.element(e);
     double lo = 0, hi = 1, flo = f0, x = 0.5;
-    const Param d{p1.s - p0.s, p1.t - p0.t};
-    auto at = [&](double l) { return Param{p0.s + l * d.s, p0.t + l * d.t}; };
+    const double du = q.u - p.u, dv = q.v - p.v;
+    auto at = [&](double l) { return SurfaceLocation{e, p.u + l * du, p.v + l * dv}; };
     for (int it = 0; it < 100; ++it) {
       const SurfaceDerivatives sd = ev_.derivatives(at(x));
       const double f = plane_value(plane_, sd.p);
@@ -200,7 +457,8 @@ class Sectioner {
         hi = x;
       }
       if (hi - lo <= 4 * std::numeric_limits<double>::epsilon()) return at(0.5 * (lo + hi));
-      const double df = dot(plane_.n, sd.ds * d.s + sd.dt * d.t);
+      // ds, dt are per knot length: d/dl = ds du length_u + dt dv length_v.
+      const double df = dot(plane_.n, sd.ds * (du * el.length_u) + sd.dt * (dv * el.length_v));
       double xn = df != 0 ? x - f / df : 0.5 * (lo + hi);
       if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
       x = xn;
@@ -222,98 +480,34 @@ class Sectioner {
       }
   }
 
-  void march() {
-    for (std::size_t b = 0; b + 1 < t_.size(); ++b)
-      for (std::size_t a = 0; a + 1 < ns_; ++a) {
-        const std::int32_t e = element_of_cell(a, b);
-        if (e < 0 || !crossing_[static_cast<std::size_t>(e)]) continue;
-        // Corners 0 (a, b), 1 (a+1, b), 2 (a+1, b+1), 3 (a, b+1); edges 0 bottom, 1 right,
-        // 2 top, 3 left. Zero counts as positive.
-        const bool n0 = h(a, b) < 0, n1 = h(a + 1, b) < 0, n2 = h(a + 1, b + 1) < 0,
-                   n3 = h(a, b + 1) < 0;
-        const bool cut[4] = {n0 != n1, n1 != n2, n3 != n2, n0 != n3};
-        const int ncut = cut[0] + cut[1] + cut[2] + cut[3];
-        if (ncut == 0) continue;
-        auto root = [&](int edge) {
-          switch (edge) {
-            case 0:
-              return edge_root(a, b, false);
-            case 1:
-              return edge_root(a + 1, b, true);
-            case 2:
-              return edge_root(a, b + 1, false);
-            default:
-              return edge_root(a, b, true);
-          }
-        };
-        if (ncut == 2) {
-          int ends[2], k = 0;
-          for (int q = 0; q < 4; ++q)
-            if (cut[q]) ends[k++] = q;
-          link(root(ends[0]), root(ends[1]));
-        } else {
-          // Saddle: corners of the centre's sign are joined through the centre.
-          const Param c{0.5 * (s_[a] + s_[a + 1]), 0.5 * (t_[b] + t_[b + 1])};
-          const bool nc = plane_value(plane_, ev_.point(c)) < 0;
-          if (nc == n0) {
-            link(root(0), root(1));
-            link(root(2), root(3));
-          } else {
-            link(root(3), root(0));
-            link(root(1), root(2));
-          }
-        }
-      }
+  int node_point(int node) {
+    Node& n = nodes_[static_cast<std::size_t>(node)];
+    if (n.point < 0) {
+      points_.push_back({ev_.point(n.at), n.at});
+      adjacency_.push_back({-1, -1});
+      n.point = static_cast<int>(points_.size()) - 1;
+    }
+    return n.point;
   }
 
-  int node_point(std::size_t a, std::size_t b) {
-    const std::int64_t id = static_cast<std::int64_t>(a + ns_ * b);
-    auto it = node_points_.find(id);
-    if (it != node_points_.end()) return it->second;
-    const Param p{s_[a], t_[b]};
-    points_.push_back({ev_.point(p), p});
-    adjacency_.push_back({-1, -1});
-    const int idx = static_cast<int>(points_.size()) - 1;
-    node_points_.emplace(id, idx);
-    return idx;
-  }
-
-  // Domain-boundary sides of patches that lie in the plane, as chains of grid nodes.
-  void boundary_in_plane() {
-    const std::size_t nci = mesh_.s_lines().size() - 1, ncj = mesh_.t_lines().size() - 1;
-    auto outside = [&](long i, long j) {
-      return i < 0 || j < 0 || i >= static_cast<long>(nci) || j >= static_cast<long>(ncj) ||
-             mesh_.cell_element(static_cast<std::size_t>(i), static_cast<std::size_t>(j)) < 0;
-    };
-    // Fine-node ranges of each coarse line.
-    std::vector<std::size_t> s_first(nci + 1, 0), t_first(ncj + 1, 0);
-    for (std::size_t a = 0, i = 0; a < s_.size(); ++a)
-      if (i <= nci && s_[a] == mesh_.s_lines()[i]) s_first[i++] = a;
-    for (std::size_t b = 0, j = 0; b < t_.size(); ++b)
-      if (j <= ncj && t_[b] == mesh_.t_lines()[j]) t_first[j++] = b;
-    for (std::size_t j = 0; j < ncj; ++j)
-      for (std::size_t i = 0; i < nci; ++i) {
-        const std::int32_t e = mesh_.cell_element(i, j);
-        if (e < 0 || !refine_[static_cast<std::size_t>(e)]) continue;
-        const BezierElement el = mesh_.element(static_cast<std::size_t>(e));
-        const ScalarNet c = plane_net(el.patch, plane_.n, plane_.d);
-        const long li = static_cast<long>(i), lj = static_cast<long>(j);
-        // A cell side on the domain boundary lies on the same side of its element.
-        if (outside(li, lj - 1) && el.box.t0 == mesh_.t_lines()[j] && side_in_plane(el.patch, c, 0))
-          for (std::size_t a = s_first[i]; a < s_first[i + 1]; ++a)
-            link(node_point(a, t_first[j]), node_point(a + 1, t_first[j]));
-        if (outside(li, lj + 1) && el.box.t1 == mesh_.t_lines()[j + 1] &&
-            side_in_plane(el.patch, c, 2))
-          for (std::size_t a = s_first[i]; a < s_first[i + 1]; ++a)
-            link(node_point(a, t_first[j + 1]), node_point(a + 1, t_first[j + 1]));
-        if (outside(li - 1, lj) && el.box.s0 == mesh_.s_lines()[i] && side_in_plane(el.patch, c, 3))
-          for (std::size_t b = t_first[j]; b < t_first[j + 1]; ++b)
-            link(node_point(s_first[i], b), node_point(s_first[i], b + 1));
-        if (outside(li + 1, lj) && el.box.s1 == mesh_.s_lines()[i + 1] &&
-            side_in_plane(el.patch, c, 1))
-          for (std::size_t b = t_first[j]; b < t_first[j + 1]; ++b)
-            link(node_point(s_first[i + 1], b), node_point(s_first[i + 1], b + 1));
+  // Sides of elements on the domain boundary that lie in the plane, as chains of their nodes.
+  void boundary_in_plane(std::uint32_t e) {
+    const BezierPatch& q = mesh_.element(e).patch;
+    const ScalarNet c = plane_net(q, plane_.n, plane_.d);
+    for (int k = 0; k < 4; ++k) {
+      if (!side_in_plane(q, c, k)) continue;
+      list_sides(e);
+      const Sides& sd = sides_.at(e);
+      const auto& list = sd.nodes[static_cast<std::size_t>(k)];
+      const auto& pieces = sd.pieces[static_cast<std::size_t>(k)];
+      for (std::size_t i = 0; i + 1 < list.size(); ++i) {
+        // A segment no neighbour covers is on the domain boundary.
+        const double mid = 0.5 * (list[i].x + list[i + 1].x);
+        bool covered = false;
+        for (const SideNeighbour& p : pieces) covered |= p.from <= mid && mid <= p.to;
+        if (!covered) link(node_point(list[i].node), node_point(list[i + 1].node));
       }
+    }
   }
 
   std::vector<SectionBranch> chains() {
@@ -352,11 +546,15 @@ class Sectioner {
   Plane plane_;
   SectionOptions opt_;
   double size_ = 1, tol_ = 0, step_ = 1;
-  std::vector<char> crossing_, refine_;
-  std::vector<int> ks_, kt_, s_cell_, t_cell_;
-  std::vector<double> s_, t_, h_;
-  std::size_t ns_ = 0;
-  std::unordered_map<std::int64_t, int> edge_roots_, node_points_;
+  std::vector<char> crossing_;
+  std::vector<int> ku_, kv_;
+  std::vector<std::uint32_t> refined_;  // elements that are cut or have a side in the plane
+  std::unordered_map<std::uint32_t, Sides> sides_;
+  std::unordered_map<std::uint64_t, std::uint64_t> parent_;  // corner slots, union-find
+  std::unordered_map<std::uint64_t, int> corner_nodes_;
+  std::map<std::tuple<std::uint32_t, int, std::uint32_t, int>, std::vector<PieceNode>> pieces_;
+  std::vector<Node> nodes_;
+  std::unordered_map<std::uint64_t, int> edge_roots_;
   std::vector<SectionPoint> points_;
   std::vector<std::array<int, 2>> adjacency_;
 };
@@ -368,11 +566,17 @@ std::vector<SectionBranch> plane_section(const BezierMesh& mesh, const Plane& pl
   return Sectioner(mesh, plane, options).run();
 }
 
-bool intersect_two_planes(const SurfaceEvaluator& ev, const Plane& a, const Plane& b, Param guess,
-                          SectionPoint& out, double tolerance) {
+SurfaceLocation between(const SectionPoint& a, const SectionPoint& b, double f) {
+  if (a.at.element == b.at.element)
+    return {a.at.element, a.at.u + f * (b.at.u - a.at.u), a.at.v + f * (b.at.v - a.at.v)};
+  return f < 0.5 ? a.at : b.at;
+}
+
+bool intersect_two_planes(const SurfaceEvaluator& ev, const Plane& a, const Plane& b,
+                          SurfaceLocation guess, SectionPoint& out, double tolerance) {
   const Plane pa = unit_plane(a), pb = unit_plane(b);
-  const ParamBox box = ev.bounds();
-  Param x = guess;
+  const BezierMesh& mesh = ev.mesh();
+  SurfaceLocation x = guess;
   for (int it = 0; it < 40; ++it) {
     SurfaceDerivatives d;
     try {
@@ -384,14 +588,15 @@ bool intersect_two_planes(const SurfaceEvaluator& ev, const Plane& a, const Plan
     const double j00 = dot(pa.n, d.ds), j01 = dot(pa.n, d.dt), j10 = dot(pb.n, d.ds),
                  j11 = dot(pb.n, d.dt);
     const double det = j00 * j11 - j01 * j10;
-    const bool done = std::abs(fa) <= tolerance && std::abs(fb) <= tolerance;
-    if (done) {
+    if (std::abs(fa) <= tolerance && std::abs(fb) <= tolerance) {
       out = {d.p, x};
       return true;
     }
     if (!(std::abs(det) > 0)) return false;
-    x.s = std::clamp(x.s - (j11 * fa - j01 * fb) / det, box.s0, box.s1);
-    x.t = std::clamp(x.t - (-j10 * fa + j00 * fb) / det, box.t0, box.t1);
+    // The Newton step in knot lengths, then in the element's (u, v).
+    const BezierElement el = mesh.element(x.element);
+    const double ds = -(j11 * fa - j01 * fb) / det, dt = -(-j10 * fa + j00 * fb) / det;
+    x = mesh.walk(x, ds / el.length_u, dt / el.length_v);
   }
   return false;
 }
@@ -418,12 +623,11 @@ double integrate_along(const SurfaceEvaluator& ev, const Plane& plane, const Sec
     for (std::size_t q = 0; q < g.x.size(); ++q) {
       const double lambda = len * g.x[q];
       const Plane across{c, dot(c, a.p.as_vec()) + lambda};
-      const Param guess{a.st.s + g.x[q] * (b.st.s - a.st.s), a.st.t + g.x[q] * (b.st.t - a.st.t)};
       SectionPoint sp;
       Point3 p = a.p + c * lambda;
       Vec3 dpdl = c;
-      if (intersect_two_planes(ev, pl, across, guess, sp, tol)) {
-        const SurfaceDerivatives d = ev.derivatives(sp.st);
+      if (intersect_two_planes(ev, pl, across, between(a, b, g.x[q]), sp, tol)) {
+        const SurfaceDerivatives d = ev.derivatives(sp.at);
         const Vec3 t = cross(cross(d.ds, d.dt), pl.n);
         const double tc = dot(t, c);
         if (std::abs(tc) > 0) {
@@ -447,13 +651,12 @@ SectionPoint extreme_point(const SurfaceEvaluator& ev, const Plane& plane,
   const SectionPoint sample = branch.points[best];
   const std::size_t np = branch.points.size();
   if (np < 3 || (!branch.closed && (best == 0 || best + 1 == np))) return sample;
-  // The neighbours bound where the stationary point may be (in parameters).
-  const Param pa = branch.points[(best + np - 1) % np].st, pb = branch.points[(best + 1) % np].st;
-  const ParamBox near{std::min({pa.s, pb.s, sample.st.s}), std::max({pa.s, pb.s, sample.st.s}),
-                      std::min({pa.t, pb.t, sample.st.t}), std::max({pa.t, pb.t, sample.st.t})};
-  const ParamBox dom = ev.bounds();
-  const double ptol = 1e-15 * std::max(dom.width(), dom.height());
-  Param x = sample.st;
+  // The neighbouring samples bound where the stationary point may be: Newton that goes further
+  // than twice their distance has left this piece of the curve.
+  const double reach = 2 * std::max(distance(branch.points[(best + np - 1) % np].p, sample.p),
+                                    distance(branch.points[(best + 1) % np].p, sample.p));
+  const BezierMesh& mesh = ev.mesh();
+  SurfaceLocation x = sample.at;
   for (int it = 0; it < 30; ++it) {
     SurfacePoint d;
     try {
@@ -461,6 +664,7 @@ SectionPoint extreme_point(const SurfaceEvaluator& ev, const Plane& plane,
     } catch (const InvalidInput&) {
       return sample;
     }
+    if (distance(d.p, sample.p) > reach) return sample;
     const double as = dot(dir, d.ds), at = dot(dir, d.dt), ns = dot(pl.n, d.ds),
                  nt = dot(pl.n, d.dt);
     const double ass = dot(dir, d.dss), ast = dot(dir, d.dst), att = dot(dir, d.dtt);
@@ -471,17 +675,16 @@ SectionPoint extreme_point(const SurfaceEvaluator& ev, const Plane& plane,
     const double j11 = ast * nt + as * ntt - att * ns - at * nst;
     const double det = j00 * j11 - j01 * j10;
     if (!(std::abs(det) > 0)) return sample;
-    const double ds = -(j11 * f1 - j01 * f2) / det, dt = -(-j10 * f1 + j00 * f2) / det;
-    x.s += ds;
-    x.t += dt;
-    const double slack = 0.5 * std::max(near.width(), near.height());
-    if (x.s < near.s0 - slack || x.s > near.s1 + slack || x.t < near.t0 - slack ||
-        x.t > near.t1 + slack)
-      return sample;
-    if (std::abs(ds) <= ptol && std::abs(dt) <= ptol) break;
+    // The Newton step in knot lengths, then in the element's (u, v).
+    const BezierElement el = mesh.element(x.element);
+    const double du = -(j11 * f1 - j01 * f2) / det / el.length_u,
+                 dv = -(-j10 * f1 + j00 * f2) / det / el.length_v;
+    x = mesh.walk(x, du, dv);
+    if (std::abs(du) <= 1e-15 && std::abs(dv) <= 1e-15) break;
   }
   SectionPoint r{ev.point(x), x};
-  if (dot(dir, r.p.as_vec()) < dot(dir, sample.p.as_vec())) return sample;
+  if (distance(r.p, sample.p) > reach || dot(dir, r.p.as_vec()) < dot(dir, sample.p.as_vec()))
+    return sample;
   return r;
 }
 

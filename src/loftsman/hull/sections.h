@@ -3,21 +3,24 @@
 /// Plane sections of a T-spline surface on the exact surface: stations (x = const), waterlines
 /// (z = const), buttocks (y = const) and general planes n.p = d (diagonals, heeled waterplanes).
 ///
-/// Method (marching squares on the parameter domain, Lorensen & Cline, SIGGRAPH 1987, with the
-/// saddle decided by the cell centre; every point an exact root): the domain is cut into a grid
-/// that contains every knot line of the Bezier mesh (so each cell lies in one rational bicubic
-/// patch and creases, C0 knot lines, are grid lines), refined per patch until a cell's control
-/// polygon is shorter than max_step. Patches whose plane net (patch_geometry.h) has one sign are
-/// skipped. On each grid edge where f(s, t) = n.S(s, t) - d changes sign, the root is found by
-/// safeguarded Newton along the edge on the exact surface; cells join the roots into polylines,
-/// which continue across patch boundaries through the shared grid edges.
+/// Method (marching squares, Lorensen & Cline, SIGGRAPH 1987, with the saddle decided by the cell
+/// centre; every point an exact root), per Bezier element and through the per-element API only
+/// (no global chart): each element is one rational bicubic patch, so creases (C0 knot lines) are
+/// element sides. An element whose plane net (patch_geometry.h) has one sign is skipped; the others
+/// are cut into a grid of cells whose control polygon is at most max_step long. Where elements
+/// meet, the nodes of both grids along the shared piece of side (and the T-junction points) are
+/// the nodes of both, shared: a cell beside an element side is the polygon of all of them, so
+/// the roots on a side are the same points for the elements on either side and branches continue
+/// across element sides, T-junctions and faces. On each cell edge where f = n.S - d changes sign,
+/// the root is found by safeguarded Newton along the edge on the exact surface. A cell with four
+/// or more crossings joins them so that the region of the centre's sign passes through it.
 ///
-/// Degenerate cases: f = 0 at a grid node counts as positive. A plane touching the surface at a
-/// point gives either nothing or a branch whose points all coincide with the touching point; a
-/// plane touching along a line gives points on that line. A domain boundary lying in the plane
-/// (the keel and stem of a half hull in y = 0) is returned as its own branch. A closed loop that
-/// fits inside one grid cell (no grid edge crosses it; the plane only just cuts a bump) is not
-/// found: make max_step smaller than the loops that matter.
+/// Degenerate cases: f = 0 at a node counts as positive. A plane touching the surface at a point
+/// gives either nothing or a branch whose points all coincide with the touching point; a plane
+/// touching along a line gives points on that line. A domain boundary lying in the plane (the keel
+/// and stem of a half hull in y = 0) is returned as its own branch. A closed loop that fits inside
+/// one cell (no cell edge crosses it; the plane only just cuts a bump) is not found: make max_step
+/// smaller than the loops that matter.
 
 #include <functional>
 #include <vector>
@@ -53,8 +56,12 @@ struct SectionOptions {
 
 struct SectionPoint {
   Point3 p;
-  Param st;
+  SurfaceLocation at;  ///< where it lies on the surface (BezierMesh::chart_param gives (s, t))
 };
+
+/// A start for Newton between two points of a branch, a fraction f of the way from a to b: the
+/// interpolated (u, v) when both lie on one element, else the nearer of the two.
+SurfaceLocation between(const SectionPoint& a, const SectionPoint& b, double f);
 
 /// One connected piece of the intersection curve. A closed branch does not repeat its first
 /// point. An open branch ends on the domain boundary.
@@ -67,10 +74,11 @@ struct SectionBranch {
 std::vector<SectionBranch> plane_section(const BezierMesh& mesh, const Plane& plane,
                                          const SectionOptions& options = {});
 
-/// The point of the surface on both planes nearest (in parameters) to `guess`, by Newton on the
-/// two plane equations; false if it does not converge (parallel planes, tangent surface).
-bool intersect_two_planes(const SurfaceEvaluator& ev, const Plane& a, const Plane& b, Param guess,
-                          SectionPoint& out, double tolerance);
+/// The point of the surface on both planes nearest to `guess`, by Newton on the two plane
+/// equations in knot lengths, walking across element sides (BezierMesh::walk) and sliding along
+/// the domain boundary; false if it does not converge (parallel planes, tangent surface).
+bool intersect_two_planes(const SurfaceEvaluator& ev, const Plane& a, const Plane& b,
+                          SurfaceLocation guess, SectionPoint& out, double tolerance);
 
 /// Integrates f(p, dp/dl) dl along the exact curve of a branch (l the arc parameter of each
 /// chord): n Gauss-Legendre points per segment, each projected onto the exact curve by
