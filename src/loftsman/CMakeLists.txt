@@ -6,7 +6,7 @@ loftsman_layer(knots
           knots/validate.cpp knots/builders.cpp knots/analysis_suitable.cpp
   DEPS loftsman_tmesh loftsman_basis)
 loftsman_layer(extract SOURCES extract/bezier_mesh.cpp extract/nurbs.cpp DEPS loftsman_knots)
-loftsman_layer(eval SOURCES eval/evaluator.cpp eval/differential.cpp eval/surface_evaluator.cpp eval/tessellate.cpp eval/closest_point.cpp DEPS loftsman_extract)
+loftsman_layer(eval SOURCES eval/evaluator.cpp eval/differential.cpp eval/surface_evaluator.cpp eval/element_grids.cpp eval/tessellate.cpp eval/closest_point.cpp DEPS loftsman_extract)
 file(GLOB ops_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ops/*.cpp)
 loftsman_layer(ops SOURCES ${ops_srcs} DEPS loftsman_eval)
 loftsman_layer(io SOURCES io/model.cpp io/atomic_file.cpp io/json_io.cpp io/mesh_io.cpp io/offsets.cpp

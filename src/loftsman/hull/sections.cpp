@@ -4,11 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
-#include <tuple>
 #include <unordered_map>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/eval/element_grids.h"
 #include "loftsman/hull/patch_geometry.h"
 
 namespace loftsman {
@@ -57,29 +56,6 @@ std::array<double, 2> polygon_extent(const BezierPatch& q) {
   return ext;
 }
 
-// A node of the cell grids: a point where f is evaluated once, so every cell that has it agrees
-// on its sign.
-struct Node {
-  SurfaceLocation at;
-  double f = 0;
-  int point = -1;  // its SectionPoint, once one is asked for
-};
-
-// A node on an element side, in that element's coordinates.
-struct SideEntry {
-  double x;  // position along the side, in [0, 1]
-  int node;
-};
-
-// The interior nodes of a piece of side shared by two elements, at positions along the owner's
-// side (the element with the lower id) and along the other's.
-struct PieceNode {
-  double x_owner, x_other;
-  int node;
-};
-
-constexpr double kSameNode = 1e-10;  // positions along a side closer than this are one node
-
 class Sectioner {
  public:
   Sectioner(const BezierMesh& mesh, const Plane& plane, const SectionOptions& o)
@@ -90,27 +66,25 @@ class Sectioner {
   }
 
   std::vector<SectionBranch> run() {
-    classify_elements();
-    for (std::uint32_t e : refined_) join_corners(e);
+    std::vector<int> ku, kv;
+    classify_elements(ku, kv);
+    ElementGrids grids(mesh_, std::move(ku), std::move(kv), refined_);
+    grids_ = &grids;
     for (std::uint32_t e : refined_)
       if (crossing_[e]) march(e);
     for (std::uint32_t e : refined_) boundary_in_plane(e);
+    grids_ = nullptr;
     return chains();
   }
 
  private:
-  struct Sides {
-    std::array<std::vector<SideNeighbour>, 4> pieces;  // neighbours along each side
-    std::array<std::vector<SideEntry>, 4> nodes;       // every node on each side, in order
-    std::array<std::vector<int>, 4> grid;  // index into nodes of the element's own grid nodes
-    bool listed = false;
-  };
+  using LoopNode = ElementGrids::LoopNode;
 
-  void classify_elements() {
+  void classify_elements(std::vector<int>& ku, std::vector<int>& kv) {
     const std::size_t ne = mesh_.n_elements();
     crossing_.assign(ne, 0);
-    ku_.assign(ne, 1);
-    kv_.assign(ne, 1);
+    ku.assign(ne, 1);
+    kv.assign(ne, 1);
     for (std::size_t e = 0; e < ne; ++e) {
       const BezierPatch& q = mesh_.element(e).patch;
       const ScalarNet c = plane_net(q, plane_.n, plane_.d);
@@ -124,8 +98,8 @@ class Sectioner {
       for (int side = 0; side < 4; ++side) in_plane_side |= side_in_plane(q, c, side);
       if (!crossing_[e] && !in_plane_side) continue;
       const auto ext = polygon_extent(q);
-      ku_[e] = cells(ext[0]);
-      kv_[e] = cells(ext[1]);
+      ku[e] = cells(ext[0]);
+      kv[e] = cells(ext[1]);
       refined_.push_back(static_cast<std::uint32_t>(e));
     }
   }
@@ -148,246 +122,23 @@ class Sectioner {
     return true;
   }
 
-  // Cells of element e along side k (sides 0 and 2 run along u); 1 for an element not refined,
-  // which has no grid nodes inside its sides.
-  int side_cells(std::uint32_t e, int k) const { return k % 2 == 0 ? ku_[e] : kv_[e]; }
-
-  Sides& sides(std::uint32_t e) {
-    auto [it, fresh] = sides_.try_emplace(e);
-    if (fresh)
-      for (int k = 0; k < 4; ++k) it->second.pieces[static_cast<std::size_t>(k)] = mesh_.neighbours(e, k);
-    return it->second;
+  // f at a node, evaluated once: every cell that has the node agrees on its sign.
+  double value(int node) {
+    if (values_.size() <= static_cast<std::size_t>(node))
+      values_.resize(grids_->n_nodes(), std::numeric_limits<double>::quiet_NaN());
+    double& f = values_[static_cast<std::size_t>(node)];
+    if (std::isnan(f)) f = plane_value(plane_, ev_.point(grids_->location(node)));
+    return f;
   }
-
-  // -- corners: the points where element sides end are one node for every element there ----------
-
-  static std::uint64_t slot(std::uint32_t e, int corner) { return 4 * std::uint64_t{e} + static_cast<std::uint64_t>(corner); }
-
-  std::uint64_t find(std::uint64_t s) {
-    auto it = parent_.find(s);
-    if (it == parent_.end() || it->second == s) return s;
-    const std::uint64_t r = find(it->second);
-    parent_[s] = r;
-    return r;
-  }
-  void unite(std::uint64_t a, std::uint64_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
-  // The corner slots at the two ends of a piece of side k of e: e's own corner where the piece
-  // starts or ends at the side's end, the neighbour's where its side ends there; UINT64_MAX for
-  // neither (not possible for sides of rectangles).
-  static std::array<std::uint64_t, 2> end_slots(std::uint32_t e, int k, const SideNeighbour& n,
-                                                bool theirs) {
-    constexpr std::uint64_t kNone = UINT64_MAX;
-    std::array<std::uint64_t, 2> s{kNone, kNone};
-    if (!theirs) {
-      if (n.from == 0) s[0] = slot(e, k);
-      if (n.to == 1) s[1] = slot(e, (k + 1) % 4);
-    } else {
-      if (n.their_from == 1) s[0] = slot(n.element, (n.side + 1) % 4);
-      if (n.their_to == 0) s[1] = slot(n.element, n.side);
-    }
-    return s;
-  }
-
-  void join_corners(std::uint32_t e) {
-    Sides& sd = sides(e);
-    for (int k = 0; k < 4; ++k) {
-      const auto& ps = sd.pieces[static_cast<std::size_t>(k)];
-      for (std::size_t i = 0; i < ps.size(); ++i) {
-        const auto mine = end_slots(e, k, ps[i], false), theirs = end_slots(e, k, ps[i], true);
-        for (int end = 0; end < 2; ++end)
-          if (mine[end] != UINT64_MAX && theirs[end] != UINT64_MAX) unite(mine[end], theirs[end]);
-        // Two neighbours meeting on this side (a T-junction) share the point between them.
-        if (i + 1 < ps.size() && ps[i].to == ps[i + 1].from) {
-          const auto next = end_slots(e, k, ps[i + 1], true);
-          if (theirs[1] != UINT64_MAX && next[0] != UINT64_MAX) unite(theirs[1], next[0]);
-        }
-      }
-    }
-  }
-
-  int new_node(const SurfaceLocation& at) {
-    nodes_.push_back({at, plane_value(plane_, ev_.point(at)), -1});
-    return static_cast<int>(nodes_.size()) - 1;
-  }
-
-  int corner_node(std::uint64_t s) {
-    const std::uint64_t r = find(s);
-    auto it = corner_nodes_.find(r);
-    if (it != corner_nodes_.end()) return it->second;
-    const auto uv = side_point(static_cast<int>(s % 4), 0);
-    const int id = new_node({static_cast<std::uint32_t>(s / 4), uv[0], uv[1]});
-    corner_nodes_.emplace(r, id);
-    return id;
-  }
-
-  // -- the nodes along each side ------------------------------------------------------------------
-
-  // Interior nodes of the piece n of side k of e, shared with the element beyond; in e's order.
-  std::vector<SideEntry> piece_nodes(std::uint32_t e, int k, const SideNeighbour& n) {
-    const bool owner = e < n.element;
-    const auto key = owner ? std::make_tuple(e, k, n.element, n.side)
-                           : std::make_tuple(n.element, n.side, e, k);
-    auto it = pieces_.find(key);
-    if (it == pieces_.end()) {
-      // Built by the owner's view of the piece: its grid positions and the other's, mapped.
-      const std::uint32_t a = owner ? e : n.element, b = owner ? n.element : e;
-      const int ka = owner ? k : n.side, kb = owner ? n.side : k;
-      const double fa = owner ? n.from : n.their_to, ta = owner ? n.to : n.their_from;
-      const double fb = owner ? n.their_from : n.to, tb = owner ? n.their_to : n.from;
-      auto to_b = [&](double x) { return fb + (x - fa) * (tb - fb) / (ta - fa); };
-      auto to_a = [&](double y) { return fa + (y - fb) * (ta - fa) / (tb - fb); };
-      std::vector<PieceNode> v;
-      const double eps = kSameNode * std::max(ta - fa, 1e-300);
-      const int na = side_cells(a, ka), nb = side_cells(b, kb);
-      for (int m = 1; m < na; ++m) {
-        const double x = static_cast<double>(m) / na;
-        if (x > fa + eps && x < ta - eps) v.push_back({x, to_b(x), -1});
-      }
-      for (int m = 1; m < nb; ++m) {
-        const double y = static_cast<double>(m) / nb;
-        const double x = to_a(y);
-        if (x > fa + eps && x < ta - eps) v.push_back({x, y, -2});
-      }
-      std::sort(v.begin(), v.end(),
-                [](const PieceNode& p, const PieceNode& q) { return p.x_owner < q.x_owner; });
-      std::vector<PieceNode> merged;
-      for (const PieceNode& p : v) {
-        if (!merged.empty() && p.x_owner - merged.back().x_owner <= eps) {
-          // One node: each side keeps its own exact grid position.
-          if (p.node == -1) merged.back().x_owner = p.x_owner;
-          if (p.node == -2) merged.back().x_other = p.x_other;
-          continue;
-        }
-        merged.push_back(p);
-      }
-      for (PieceNode& p : merged) {
-        const auto uv = side_point(ka, p.x_owner);
-        p.node = new_node({a, uv[0], uv[1]});
-      }
-      it = pieces_.emplace(key, std::move(merged)).first;
-    }
-    std::vector<SideEntry> out;
-    out.reserve(it->second.size());
-    for (const PieceNode& p : it->second) out.push_back({owner ? p.x_owner : p.x_other, p.node});
-    if (!owner) std::reverse(out.begin(), out.end());
-    return out;
-  }
-
-  void list_sides(std::uint32_t e) {
-    Sides& sd = sides(e);
-    if (sd.listed) return;
-    sd.listed = true;
-    for (int k = 0; k < 4; ++k) {
-      const int n = side_cells(e, k);
-      std::vector<SideEntry>& list = sd.nodes[static_cast<std::size_t>(k)];
-      auto gap = [&](double from, double to) {  // own grid nodes strictly between, no neighbour
-        for (int m = 1; m < n; ++m) {
-          const double x = static_cast<double>(m) / n;
-          if (x > from + kSameNode && x < to - kSameNode) {
-            const auto uv = side_point(k, x);
-            list.push_back({x, new_node({e, uv[0], uv[1]})});
-          }
-        }
-      };
-      auto push = [&](double x, int node) {
-        if (list.empty() || list.back().node != node) list.push_back({x, node});
-      };
-      push(0, corner_node(slot(e, k)));
-      double cursor = 0;
-      for (const SideNeighbour& p : sd.pieces[static_cast<std::size_t>(k)]) {
-        gap(cursor, p.from);
-        const auto mine = end_slots(e, k, p, false), theirs = end_slots(e, k, p, true);
-        auto end_node = [&](int end, double x) {
-          const std::uint64_t s = mine[end] != UINT64_MAX ? mine[end] : theirs[end];
-          if (s != UINT64_MAX) return corner_node(s);
-          const auto uv = side_point(k, x);
-          return new_node({e, uv[0], uv[1]});
-        };
-        push(p.from, end_node(0, p.from));
-        for (const SideEntry& s : piece_nodes(e, k, p)) list.push_back(s);
-        push(p.to, end_node(1, p.to));
-        cursor = p.to;
-      }
-      gap(cursor, 1);
-      push(1, corner_node(slot(e, (k + 1) % 4)));
-      // Where the element's own grid nodes are in the list: the nearest entries.
-      std::vector<int>& grid = sd.grid[static_cast<std::size_t>(k)];
-      grid.assign(static_cast<std::size_t>(n) + 1, 0);
-      std::size_t i = 0;
-      for (int m = 0; m <= n; ++m) {
-        const double x = static_cast<double>(m) / n;
-        while (i + 1 < list.size() && std::abs(list[i + 1].x - x) <= std::abs(list[i].x - x)) ++i;
-        grid[static_cast<std::size_t>(m)] = static_cast<int>(i);
-      }
-    }
-  }
-
-  // -- marching -------------------------------------------------------------------------------------
-
-  struct LoopNode {
-    int node;
-    double u, v;
-  };
-
-  // Side k's entries from own grid index m0 to m1 (exclusive), in e's (u, v).
-  void append_side(std::vector<LoopNode>& loop, const Sides& sd, int k, int m0, int m1) const {
-    const auto& list = sd.nodes[static_cast<std::size_t>(k)];
-    const auto& grid = sd.grid[static_cast<std::size_t>(k)];
-    for (int i = grid[static_cast<std::size_t>(m0)]; i < grid[static_cast<std::size_t>(m1)]; ++i) {
-      const auto uv = side_point(k, list[static_cast<std::size_t>(i)].x);
-      loop.push_back({list[static_cast<std::size_t>(i)].node, uv[0], uv[1]});
-    }
-  }
+  bool negative(const LoopNode& n) { return value(n.node) < 0; }
 
   void march(std::uint32_t e) {
-    list_sides(e);
-    const Sides& sd = sides_.at(e);
-    const int ku = ku_[e], kv = kv_[e];
-    // The element's interior grid nodes.
-    std::vector<int> inner(static_cast<std::size_t>((ku + 1) * (kv + 1)), -1);
-    auto grid_node = [&](int a, int b) {
-      auto side_node = [&](int k, int m) {
-        return sd.nodes[static_cast<std::size_t>(k)][static_cast<std::size_t>(
-                                                         sd.grid[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)])]
-            .node;
-      };
-      if (b == 0) return side_node(0, a);
-      if (a == ku) return side_node(1, b);
-      if (b == kv) return side_node(2, ku - a);
-      if (a == 0) return side_node(3, kv - b);
-      int& id = inner[static_cast<std::size_t>(a + (ku + 1) * b)];
-      if (id < 0) id = new_node({e, static_cast<double>(a) / ku, static_cast<double>(b) / kv});
-      return id;
-    };
+    const int ku = grids_->cells_u(e), kv = grids_->cells_v(e);
     std::vector<LoopNode> loop;
     std::vector<int> cuts;
     for (int b = 0; b < kv; ++b)
       for (int a = 0; a < ku; ++a) {
-        const double u0 = static_cast<double>(a) / ku, u1 = static_cast<double>(a + 1) / ku;
-        const double v0 = static_cast<double>(b) / kv, v1 = static_cast<double>(b + 1) / kv;
-        // The cell's boundary counter-clockwise, with every side node on element sides.
-        loop.clear();
-        if (b == 0)
-          append_side(loop, sd, 0, a, a + 1);
-        else
-          loop.push_back({grid_node(a, b), u0, v0});
-        if (a + 1 == ku)
-          append_side(loop, sd, 1, b, b + 1);
-        else
-          loop.push_back({grid_node(a + 1, b), u1, v0});
-        if (b + 1 == kv)
-          append_side(loop, sd, 2, ku - a - 1, ku - a);
-        else
-          loop.push_back({grid_node(a + 1, b + 1), u1, v1});
-        if (a == 0)
-          append_side(loop, sd, 3, kv - b - 1, kv - b);
-        else
-          loop.push_back({grid_node(a, b + 1), u0, v1});
+        grids_->cell_loop(e, a, b, loop);
         // Edges where the sign changes (zero counts as positive), in order round the loop.
         const std::size_t nl = loop.size();
         cuts.clear();
@@ -404,8 +155,8 @@ class Sectioner {
         }
         // Several crossings: the region of the centre's sign runs through the cell, so each arc
         // of the other sign is cut off by the two crossings at its ends.
-        const bool centre =
-            plane_value(plane_, ev_.point({e, 0.5 * (u0 + u1), 0.5 * (v0 + v1)})) < 0;
+        const SurfaceLocation mid(e, (a + 0.5) / ku, (b + 0.5) / kv);
+        const bool centre = plane_value(plane_, ev_.point(mid)) < 0;
         const std::size_t nc = cuts.size();
         for (std::size_t j = 0; j < nc; ++j) {
           const LoopNode& after = loop[(static_cast<std::size_t>(cuts[j]) + 1) % nl];
@@ -414,17 +165,15 @@ class Sectioner {
       }
   }
 
-  bool negative(const LoopNode& n) const { return nodes_[static_cast<std::size_t>(n.node)].f < 0; }
-
   // The root on the cell edge from node p to node q of element e; one point per edge, whichever
   // element asks.
   int edge_root(std::uint32_t e, const LoopNode& p, const LoopNode& q) {
-    const std::uint64_t key = (std::uint64_t{static_cast<std::uint32_t>(std::min(p.node, q.node))} << 32) |
-                              static_cast<std::uint32_t>(std::max(p.node, q.node));
+    const std::uint64_t key =
+        (std::uint64_t{static_cast<std::uint32_t>(std::min(p.node, q.node))} << 32) |
+        static_cast<std::uint32_t>(std::max(p.node, q.node));
     auto it = edge_roots_.find(key);
     if (it != edge_roots_.end()) return it->second;
-    const double f0 = nodes_[static_cast<std::size_t>(p.node)].f,
-                 f1 = nodes_[static_cast<std::size_t>(q.node)].f;
+    const double f0 = value(p.node), f1 = value(q.node);
     SurfaceLocation root;
     if (f0 == 0)
       root = {e, p.u, p.v};
@@ -432,11 +181,15 @@ class Sectioner {
       root = {e, q.u, q.v};
     else
       root = solve_edge(e, p, q, f0);
-    points_.push_back({ev_.point(root), root});
-    adjacency_.push_back({-1, -1});
-    const int idx = static_cast<int>(points_.size()) - 1;
+    const int idx = add_point(root);
     edge_roots_.emplace(key, idx);
     return idx;
+  }
+
+  int add_point(const SurfaceLocation& at) {
+    points_.push_back({ev_.point(at), at});
+    adjacency_.push_back({-1, -1});
+    return static_cast<int>(points_.size()) - 1;
   }
 
   // Safeguarded Newton on f(l) = n.S(p + l (q - p)) - d, l in [0, 1], f(0) = f0 and f(1) of the
@@ -481,13 +234,9 @@ class Sectioner {
   }
 
   int node_point(int node) {
-    Node& n = nodes_[static_cast<std::size_t>(node)];
-    if (n.point < 0) {
-      points_.push_back({ev_.point(n.at), n.at});
-      adjacency_.push_back({-1, -1});
-      n.point = static_cast<int>(points_.size()) - 1;
-    }
-    return n.point;
+    auto [it, fresh] = node_points_.try_emplace(node, -1);
+    if (fresh) it->second = add_point(grids_->location(node));
+    return it->second;
   }
 
   // Sides of elements on the domain boundary that lie in the plane, as chains of their nodes.
@@ -496,10 +245,8 @@ class Sectioner {
     const ScalarNet c = plane_net(q, plane_.n, plane_.d);
     for (int k = 0; k < 4; ++k) {
       if (!side_in_plane(q, c, k)) continue;
-      list_sides(e);
-      const Sides& sd = sides_.at(e);
-      const auto& list = sd.nodes[static_cast<std::size_t>(k)];
-      const auto& pieces = sd.pieces[static_cast<std::size_t>(k)];
+      const auto& list = grids_->side_nodes(e, k);
+      const auto& pieces = grids_->pieces(e, k);
       for (std::size_t i = 0; i + 1 < list.size(); ++i) {
         // A segment no neighbour covers is on the domain boundary.
         const double mid = 0.5 * (list[i].x + list[i + 1].x);
@@ -547,13 +294,10 @@ class Sectioner {
   SectionOptions opt_;
   double size_ = 1, tol_ = 0, step_ = 1;
   std::vector<char> crossing_;
-  std::vector<int> ku_, kv_;
   std::vector<std::uint32_t> refined_;  // elements that are cut or have a side in the plane
-  std::unordered_map<std::uint32_t, Sides> sides_;
-  std::unordered_map<std::uint64_t, std::uint64_t> parent_;  // corner slots, union-find
-  std::unordered_map<std::uint64_t, int> corner_nodes_;
-  std::map<std::tuple<std::uint32_t, int, std::uint32_t, int>, std::vector<PieceNode>> pieces_;
-  std::vector<Node> nodes_;
+  ElementGrids* grids_ = nullptr;       // during run()
+  std::vector<double> values_;          // f at each grid node, NaN until needed
+  std::unordered_map<int, int> node_points_;
   std::unordered_map<std::uint64_t, int> edge_roots_;
   std::vector<SectionPoint> points_;
   std::vector<std::array<int, 2>> adjacency_;
