@@ -74,7 +74,7 @@ TEST(DemoHull, KeelRowAndStemLieInTheCentrePlane) {
   const Model m = make_demo_model();
   const TSpline& ts = hull(m);
   const ParamBox b = ts.parameterization().bounds;
-  const std::vector<LocalKnots>& knots = ts.local_knots();
+  const BigVector<LocalKnots>& knots = ts.local_knots();
   int keel = 0, stem = 0;
   for (std::size_t i = 0; i < ts.n_control_points(); ++i) {
     const VertexId v(i);

@@ -267,7 +267,7 @@ TEST(LocalRule1, StarPointMeshGivesKnotsToEveryVertexClearOfTheTwoRings) {
   const TMesh& m = star.ts.mesh();
   ASSERT_TRUE(m.is_star(VertexId(0u)));
   EXPECT_FALSE(star.ts.parameterization_result().ok);  // no global chart
-  const std::vector<AnchorKnots>& ak = star.ts.anchor_knots();
+  const BigVector<AnchorKnots>& ak = star.ts.anchor_knots();
   const int n_faces_per_sector = StarMesh::kN * StarMesh::kN;
   std::array<std::map<std::array<int, 2>, VertexId>, StarMesh::kSectors> planar_at;
   std::vector<TSpline> planar;

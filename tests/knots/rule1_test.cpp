@@ -136,7 +136,7 @@ void expect_consistent(const Mesh& m) {
   const FaceFrames& fr = m.ts.face_frames();
   const auto& all = m.ts.local_knots();
   ASSERT_EQ(all.size(), mesh.n_vertices());
-  const std::vector<LocalKnots> direct = compute_local_knots(mesh, kd, p);
+  const BigVector<LocalKnots> direct = compute_local_knots(mesh, kd, p);
   for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
     const VertexId v(i);
     const LocalKnots& lk = all[i];

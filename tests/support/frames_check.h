@@ -19,7 +19,7 @@ namespace loftsman::testing {
 namespace frames_detail {
 
 // S(s, t) = sum w P B / sum w B with the given knot vectors; nullopt where no function is nonzero.
-inline std::optional<Point3> direct_point(const TSpline& ts, const std::vector<LocalKnots>& k,
+inline std::optional<Point3> direct_point(const TSpline& ts, const BigVector<LocalKnots>& k,
                                           Param p) {
   double x = 0, y = 0, z = 0, w = 0;
   for (std::size_t i = 0; i < k.size(); ++i) {
@@ -46,8 +46,8 @@ inline void expect_frames_match_global(const TSpline& ts, const std::string& nam
   SCOPED_TRACE(name);
   const TMesh& m = ts.mesh();
   const Parameterization& p = ts.parameterization();
-  const std::vector<LocalKnots> reference = global_rule1_knots(m, ts.knots(), p);
-  const std::vector<LocalKnots>& local = ts.local_knots();
+  const BigVector<LocalKnots> reference = global_rule1_knots(m, ts.knots(), p);
+  const BigVector<LocalKnots>& local = ts.local_knots();
   ASSERT_EQ(local.size(), reference.size());
   const double range = std::max({p.bounds.width(), p.bounds.height(), 1.0});
   auto on_line = [](const std::vector<double>& lines, double x) {

@@ -170,9 +170,9 @@ class GlobalRayCaster {
 };
 
 /// Rule-1 knot vectors of every vertex by the global walk.
-inline std::vector<LocalKnots> global_rule1_knots(const TMesh& mesh, const KnotData& knots,
+inline BigVector<LocalKnots> global_rule1_knots(const TMesh& mesh, const KnotData& knots,
                                                   const Parameterization& p) {
-  std::vector<LocalKnots> out(mesh.n_vertices());
+  BigVector<LocalKnots> out(mesh.n_vertices());
   GlobalRayCaster rc(mesh, knots, p);
   for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
     VertexId v(i);

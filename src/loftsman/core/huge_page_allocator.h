@@ -12,6 +12,7 @@
 #include <new>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -54,5 +55,9 @@ struct HugePageAllocator {
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
 };
+
+/// A vector of big derived data (per vertex, halfedge or element of a big mesh).
+template <class T>
+using BigVector = std::vector<T, HugePageAllocator<T>>;
 
 }  // namespace loftsman

@@ -61,7 +61,7 @@ class DirectEvaluator {
   FaceId find_face(Param p) const;
 
   const TSpline* ts_;
-  std::vector<LocalKnots> knots_;
+  BigVector<LocalKnots> knots_;
   std::vector<HPoint> hpoints_;
   ParamBox bounds_;
   std::vector<ParamBox> face_boxes_;  // positive-area faces only

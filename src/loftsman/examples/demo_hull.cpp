@@ -136,7 +136,7 @@ DemoSteps make_demo_steps() {
 
   // Each control point goes on the analytic hull at its Greville abscissae (the mean of the three
   // middle knots of its local knot vectors), where a spline reproduces linear functions exactly.
-  const std::vector<LocalKnots>& knots = ts.local_knots();
+  const BigVector<LocalKnots>& knots = ts.local_knots();
   for (std::size_t k = 0; k < ts.n_control_points(); ++k) {
     const LocalKnots& lk = knots[k];
     const double gs = (lk.s[1] + lk.s[2] + lk.s[3]) / 3;
@@ -159,7 +159,7 @@ DemoSteps make_demo_steps() {
   fresh.insert(fresh.end(), rr.forced.begin(), rr.forced.end());
   fresh.insert(fresh.end(), rr.for_suitability.begin(), rr.for_suitability.end());
   {
-    const std::vector<LocalKnots>& k = ts.local_knots();
+    const BigVector<LocalKnots>& k = ts.local_knots();
     for (VertexId v : fresh) {
       const LocalKnots& lk = k[v.idx()];
       ts.set_point(v, hull_shape((lk.s[1] + lk.s[2] + lk.s[3]) / 3, (lk.t[1] + lk.t[2] + lk.t[3]) / 3));

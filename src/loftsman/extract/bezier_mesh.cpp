@@ -118,7 +118,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   require_evaluable(ts);
   const TMesh& m = ts.mesh();
   const Parameterization& par = ts.parameterization();
-  const std::vector<LocalKnots>& knots = ts.local_knots();
+  const BigVector<LocalKnots>& knots = ts.local_knots();
   n_vertices_ = m.n_vertices();
 
   std::vector<double> ss, tt;
@@ -224,7 +224,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // removed) is nonzero on it, before or after. Vertex ids are stable across edits.
   std::vector<std::int32_t> reuse(boxes_.size(), -1);  // previous element, or -1: rebuild
   if (previous) {
-    const std::vector<LocalKnots>& old_knots = before->local_knots();
+    const BigVector<LocalKnots>& old_knots = before->local_knots();
     const std::size_t n_old = old_knots.size();
     std::vector<char> dirty_cell(static_cast<std::size_t>(ci) * cj, 0);
     auto mark_support = [&](const LocalKnots& k) {

@@ -226,8 +226,6 @@ class BezierMesh {
   void build(const TSpline& ts, const BezierMesh* previous, const TSpline* before);
   void compute_patch(std::size_t e, const TSpline& ts);
 
-  template <class T>
-  using BigVector = std::vector<T, HugePageAllocator<T>>;
   // Elements as parallel arrays: boxes, patches (the bulk of the memory) and polynomial flags.
   BigVector<ParamBox> boxes_;
   BigVector<BezierPatch> patches_;

@@ -64,7 +64,7 @@ std::vector<NurbsPatch> to_nurbs(const TSpline& ts) { return to_nurbs(ts, Bezier
 
 std::vector<NurbsPatch> to_nurbs(const TSpline& ts, const BezierMesh& bm) {
   // bm exists, so ts passed require_evaluable when it was built.
-  const std::vector<LocalKnots>& knots = ts.local_knots();
+  const BigVector<LocalKnots>& knots = ts.local_knots();
   const TMesh& mesh = ts.mesh();
 
   // Multiplicity of every knot value: the largest any blending function has.

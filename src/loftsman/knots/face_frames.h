@@ -12,6 +12,7 @@
 #include <array>
 #include <vector>
 
+#include "loftsman/core/huge_page_allocator.h"
 #include "loftsman/core/types.h"
 #include "loftsman/knots/knot_data.h"
 #include "loftsman/knots/violation.h"
@@ -27,9 +28,9 @@ constexpr LocalDir turn(LocalDir d, int quarter_turns) {
 
 struct FaceFrames {
   /// Per halfedge with a face: from_vertex(h) in the frame of face(h). Unused on boundary ones.
-  std::vector<FaceUV> origin;
+  BigVector<FaceUV> origin;
   /// Per face: its extent along u (the sum of side 0) and along v (the sum of side 1).
-  std::vector<std::array<double, 2>> size;
+  BigVector<std::array<double, 2>> size;
   /// Two coordinates in one frame closer than this are one knot line: half the knot tolerance
   /// (tolerances.h) of the largest interval, far above the rounding of sums of intervals and
   /// below the smallest positive interval validate() accepts.

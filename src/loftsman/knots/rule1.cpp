@@ -321,18 +321,18 @@ RayReach cast_local_ray(const TMesh& mesh, const KnotData& knots, const FaceFram
   return LocalRayCaster(mesh, knots, frames).cast(from, d);
 }
 
-std::vector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
+BigVector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
                                               const FaceFrames& frames) {
-  std::vector<AnchorKnots> out(mesh.n_vertices());
+  BigVector<AnchorKnots> out(mesh.n_vertices());
   LocalRayCaster rc(mesh, knots, frames);
   for (std::size_t i = 0; i < mesh.n_vertices(); ++i)
     if (!mesh.is_isolated(VertexId(i))) out[i] = anchor_knots(mesh, rc, frames, VertexId(i));
   return out;
 }
 
-std::vector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
-                                    const std::vector<AnchorKnots>& anchors) {
-  std::vector<LocalKnots> out(mesh.n_vertices());
+BigVector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
+                                    const BigVector<AnchorKnots>& anchors) {
+  BigVector<LocalKnots> out(mesh.n_vertices());
   for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
     const VertexId v(i);
     if (mesh.is_isolated(v)) continue;
@@ -361,7 +361,7 @@ std::vector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& c
   return out;
 }
 
-std::vector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
+BigVector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
                                             const Parameterization& p) {
   const FaceFramesResult fr = compute_face_frames(mesh, knots);
   if (!fr.ok) throw InvalidModel(fr.problems.front().message);

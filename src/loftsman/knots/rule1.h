@@ -74,18 +74,18 @@ RayReach cast_local_ray(const TMesh& mesh, const KnotData& knots, const FaceFram
 
 /// Rule-1 knot vectors of every vertex in face-local frames (undefined, with the star point
 /// named, where a ray meets a star point). \pre frames computed from mesh and knots, ok.
-std::vector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
+BigVector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
                                               const FaceFrames& frames);
 
 /// The knot vectors in the global chart: the anchor's (s, t) plus its intervals turned from its
 /// face's frame into the chart's directions, each knot snapped to the chart's knot line it
 /// agrees with (to the knot tolerance), so that knot lines reached along different paths compare
 /// equal exactly. \throw InvalidModel if a vertex's knots are undefined (star point).
-std::vector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
-                                    const std::vector<AnchorKnots>& anchors);
+BigVector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
+                                    const BigVector<AnchorKnots>& anchors);
 
 /// Everything above in one call, for a mesh with a chart.
-std::vector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
+BigVector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
                                             const Parameterization& p);
 
 /// The first two hits of the ray from v in global direction d, as chart coordinates, nearest

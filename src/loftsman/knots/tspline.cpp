@@ -8,10 +8,10 @@ namespace loftsman {
 
 struct TSpline::Derived {
   FaceFramesResult frames;
-  std::vector<AnchorKnots> anchors;
+  BigVector<AnchorKnots> anchors;
   std::string anchors_error;  // set if Rule 1 could not be applied in the frames
   ParameterizationResult param;
-  std::vector<LocalKnots> knots;
+  BigVector<LocalKnots> knots;
   std::string knots_error;  // set if the knot vectors could not be put in the chart
 };
 
@@ -114,7 +114,7 @@ const FaceFrames& TSpline::face_frames() const {
   return r.frames;
 }
 
-const std::vector<AnchorKnots>& TSpline::anchor_knots() const {
+const BigVector<AnchorKnots>& TSpline::anchor_knots() const {
   face_frames();
   const auto& d = derived();
   if (!d.anchors_error.empty()) throw InvalidModel(d.anchors_error);
@@ -131,7 +131,7 @@ const Parameterization& TSpline::parameterization() const {
   return r.param;
 }
 
-const std::vector<LocalKnots>& TSpline::local_knots() const {
+const BigVector<LocalKnots>& TSpline::local_knots() const {
   parameterization();
   const auto& d = derived();
   if (!d.knots_error.empty()) throw InvalidModel(d.knots_error);

@@ -53,14 +53,14 @@ class TSpline {
   const FaceFrames& face_frames() const;
   /// Rule-1 knot vectors in face-local frames, one per vertex; on any topology (undefined, with
   /// the star point named, for a vertex whose rays meet a star point). \throw as face_frames().
-  const std::vector<AnchorKnots>& anchor_knots() const;
+  const BigVector<AnchorKnots>& anchor_knots() const;
 
   /// The global parameterization (chart), or the reasons it cannot be formed.
   const ParameterizationResult& parameterization_result() const;
   /// \throw InvalidModel with the reasons if there is no global parameterization.
   const Parameterization& parameterization() const;
   /// Rule-1 knot vectors in the chart, one per vertex. \throw InvalidModel as parameterization().
-  const std::vector<LocalKnots>& local_knots() const;
+  const BigVector<LocalKnots>& local_knots() const;
 
  private:
   struct Derived;

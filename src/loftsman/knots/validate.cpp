@@ -51,7 +51,7 @@ bool reaches(const std::array<double, 5>& k, double x, int sign) {
 // at the first row in, which the functions straddle). The failing case is the open boundary: zero
 // phantom intervals but a positive first interval in, so the boundary knot is only 3-fold.
 void check_open_boundary(const TMesh& m, const Parameterization& p,
-                         const std::vector<LocalKnots>& knots, std::vector<Violation>& out) {
+                         const BigVector<LocalKnots>& knots, std::vector<Violation>& out) {
   auto in_domain = [&](FaceId f) { return f.is_valid() && p.face_in_domain[f.idx()] != 0; };
   // Group the domain-boundary edges by line: (constant coordinate is t, inside sign, value).
   std::map<std::tuple<bool, int, double>, std::vector<DomainEdge>> lines;
@@ -136,7 +136,7 @@ namespace {
 // (tests/support/meshes.h, coincident_anchor_lines). Not checked on a surface with star points,
 // whose blending functions there are not defined yet.
 template <class Add>
-void check_duplicate_blending(const TMesh& m, const std::vector<LocalKnots>& knots, Add& add) {
+void check_duplicate_blending(const TMesh& m, const BigVector<LocalKnots>& knots, Add& add) {
   if (m.has_star_points()) return;
   std::map<std::pair<std::array<double, 5>, std::array<double, 5>>, VertexId> first;
   for (std::size_t i = 0; i < m.n_vertices(); ++i) {

@@ -190,7 +190,7 @@ std::vector<VertexId> side_vertices(const TMesh& m, FaceId f, int k) {
 // same knots along the row and k[0..2] = value < k[3] (plus side) or k[1] < value = k[2..4].
 std::vector<TangencyHandle> handles_along(const TSpline& ts, const EdgeChain& c) {
   const Parameterization& par = ts.parameterization();
-  const std::vector<LocalKnots>& lk = ts.local_knots();
+  const BigVector<LocalKnots>& lk = ts.local_knots();
   std::map<double, std::vector<std::uint32_t>> at;  // by coordinate along the row
   for (std::size_t v = 0; v < lk.size(); ++v) {
     if (ts.mesh().is_isolated(VertexId(v))) continue;

@@ -76,7 +76,7 @@ struct KnotSnap {
   }
 };
 
-std::array<KnotSnap, 2> knot_snaps(const std::vector<LocalKnots>& fk) {
+std::array<KnotSnap, 2> knot_snaps(const BigVector<LocalKnots>& fk) {
   std::array<KnotSnap, 2> snap;
   for (const LocalKnots& k : fk) {
     snap[0].values.insert(snap[0].values.end(), k.s.begin(), k.s.end());
@@ -125,7 +125,7 @@ struct TooManyTerms {};
 RefineOntoResult transfer_terms(const TSpline& coarse, const TSpline& fine, bool merged) {
   RefineOntoResult r;
   const auto& fk = fine.local_knots();
-  std::vector<LocalKnots> ck = coarse.local_knots();
+  BigVector<LocalKnots> ck = coarse.local_knots();
   const auto snap = knot_snaps(fk);
   for (LocalKnots& k : ck) {
     for (double& x : k.s) x = snap[0](x);
