@@ -255,6 +255,55 @@ TEST(Sections, BranchesContinueAcrossElementSides) {
   }
 }
 
+// Nothing is missed: on a fine grid of the chart, evaluated by the reference evaluator, every
+// grid edge whose ends lie on the two sides of the plane has a section point near its crossing
+// (within the edge's length plus the section's step), so every branch the grid sees is found,
+// across T-junctions too.
+TEST(Sections, EveryCrossingOfAFineReferenceGridIsFound) {
+  std::mt19937 rng(41);
+  for (int c = 0; c < 4; ++c) {
+    auto ts = testing::random_tmesh(rng, {.removals = 5 + c, .weights = c % 2 == 1, .jitter = 0.3});
+    ASSERT_TRUE(ts.has_value());
+    BezierMesh bm(*ts);
+    const DirectEvaluator de(*ts);
+    const ParamBox dom = bm.bounds();
+    const double step = testing::max_coordinate(*ts) / 50;
+    constexpr int kN = 120;
+    std::vector<Point3> grid((kN + 1) * (kN + 1));
+    for (int j = 0; j <= kN; ++j)
+      for (int i = 0; i <= kN; ++i)
+        grid[static_cast<std::size_t>(i + (kN + 1) * j)] =
+            de.point({i == kN ? dom.s1 : dom.s0 + dom.width() * i / kN,
+                      j == kN ? dom.t1 : dom.t0 + dom.height() * j / kN});
+    for (const Plane& pl : {plane_x(1.3), Plane{{0.4, -0.7, 0.6}, 0.35}, plane_z(0.1)}) {
+      const auto br = plane_section(bm, pl, {.max_step = step});
+      std::vector<Point3> pts;
+      for (const SectionBranch& b : br)
+        for (const SectionPoint& sp : b.points) pts.push_back(sp.p);
+      auto f = [&](const Point3& p) { return dot(pl.n, p.as_vec()) - pl.d; };
+      int crossings = 0;
+      for (int j = 0; j <= kN; ++j)
+        for (int i = 0; i <= kN; ++i)
+          for (int d = 0; d < 2; ++d) {
+            const int i1 = i + (d == 0), j1 = j + (d == 1);
+            if (i1 > kN || j1 > kN) continue;
+            const Point3& a = grid[static_cast<std::size_t>(i + (kN + 1) * j)];
+            const Point3& b = grid[static_cast<std::size_t>(i1 + (kN + 1) * j1)];
+            const double fa = f(a), fb = f(b);
+            if ((fa < 0) == (fb < 0) || fa == 0 || fb == 0) continue;
+            ++crossings;
+            const Point3 x = a + (b - a) * (fa / (fa - fb));
+            double nearest = 1e300;
+            for (const Point3& q : pts) nearest = std::min(nearest, distance(q, x));
+            EXPECT_LE(nearest, distance(a, b) + step)
+                << "case " << c << ": the crossing between grid nodes (" << i << ", " << j
+                << ") and (" << i1 << ", " << j1 << ") has no section point near it";
+          }
+      EXPECT_GT(crossings, 20) << "case " << c;
+    }
+  }
+}
+
 // Line integrals along the exact curve: the length of a Wigley station and the area under the
 // waterline z = c, y dx, against the closed forms (spectral in the Gauss order).
 TEST(Sections, IntegrateAlongIsExact) {
