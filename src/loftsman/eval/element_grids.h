@@ -9,8 +9,9 @@
 /// on its sides (S03 5.2: "each T-junction must map to a triangle vertex in the tessellation to
 /// assure that cracks will not appear"; the same holds for the sign changes of a section).
 ///
-/// Nodes are numbered as they are first met; a node's location is in the element that met it
-/// first. Corners of elements are joined across elements by union-find over (element, corner).
+/// Nodes are numbered as they are made; a node's location is in the element that made it (for a
+/// node inside a shared piece of side, the element with the lower id). Corners of elements are
+/// joined across elements by union-find over (element, corner).
 
 #include <array>
 #include <cstdint>
