@@ -149,23 +149,21 @@ void ElementGrids::append_piece(std::uint32_t e, int k, const SideNeighbour& n,
     const SideNeighbour& p = ps[pi];
     const std::uint32_t b = p.element;
     const int kb = p.side;
-    const double fa = p.from, ta = p.to, fb = p.their_from, tb = p.their_to;
-    auto to_b = [&](double x) { return fb + (x - fa) * (tb - fb) / (ta - fa); };
-    auto to_a = [&](double y) { return fa + (y - fb) * (ta - fa) / (tb - fb); };
+    const double fa = p.from, ta = p.to;
     const double eps = kSameNode * (ta - fa);
-    std::vector<PieceNode> v;
+    std::vector<PieceNode> v;  // node: whose grid the position comes from (0 a, 1 b) until made
     const int na = ka % 2 == 0 ? ku_[a] : kv_[a], nb = kb % 2 == 0 ? ku_[b] : kv_[b];
     for (int m = 1; m < na; ++m) {
       const double x = static_cast<double>(m) / na;
-      if (x > fa + eps && x < ta - eps) v.push_back({x, to_b(x), 0});
+      if (x > fa + eps && x < ta - eps) v.push_back({x, p.theirs(x), 0});
     }
     for (int m = 1; m < nb; ++m) {
       const double y = static_cast<double>(m) / nb;
-      const double x = to_a(y);
+      const double x = p.ours(y);
       if (x > fa + eps && x < ta - eps) v.push_back({x, y, 1});
     }
     std::sort(v.begin(), v.end(),
-              [](const PieceNode& p, const PieceNode& q) { return p.x_owner < q.x_owner; });
+              [](const PieceNode& l, const PieceNode& r) { return l.x_owner < r.x_owner; });
     range[0] = static_cast<int>(piece_nodes_.size());
     for (const PieceNode& q : v) {
       if (range[1] > 0 && q.x_owner - piece_nodes_.back().x_owner <= eps) {

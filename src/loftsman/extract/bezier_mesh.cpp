@@ -475,9 +475,7 @@ std::optional<SurfaceLocation> BezierMesh::locate(Param p) const {
 }
 
 bool BezierMesh::is_boundary_side(std::size_t e, int k) const {
-  for (const SideNeighbour& n : neighbours(e, k))
-    if (n.from <= 0.5 && 0.5 <= n.to) return false;
-  return true;
+  return piece_at(neighbours(e, k), 0.5) == nullptr;
 }
 
 std::vector<SideNeighbour> BezierMesh::neighbours(std::size_t e, int k) const {
@@ -551,10 +549,8 @@ SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double
     if (side == 3) u = 0;
     const double ru = (1 - tau) * du, rv = (1 - tau) * dv;
     const double x = side == 0 ? u : side == 1 ? v : side == 2 ? 1 - u : 1 - v;
-    const SideNeighbour* next = nullptr;
     const std::vector<SideNeighbour> nb = neighbours(l.element, side);
-    for (const SideNeighbour& n : nb)
-      if (n.from <= x && x <= n.to) next = &n;
+    const SideNeighbour* next = piece_at(nb, x);
     l = {l.element, u, v};
     if (!next) {  // the domain boundary: keep only the part of the step along it
       if (stopped) *stopped = true;
@@ -569,9 +565,7 @@ SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double
     const double out = side == 0 ? -rv * lv : side == 1 ? ru * lu : side == 2 ? rv * lv : -ru * lu;
     // The neighbour's side runs the other way; "out" of this element is "in" to that one.
     const int k = next->side;
-    const double y = next->their_from +
-                     (x - next->from) * (next->their_to - next->their_from) / (next->to - next->from);
-    const auto uv = side_point(k, std::clamp(y, 0.0, 1.0));
+    const auto uv = side_point(k, std::clamp(next->theirs(x), 0.0, 1.0));
     const double mu = boxes_[next->element].width(), mv = boxes_[next->element].height();
     const double a = -along, in = out;
     du = k == 0 ? a / mu : k == 1 ? -in / mu : k == 2 ? -a / mu : in / mu;

@@ -65,7 +65,24 @@ struct SideNeighbour {
   std::uint32_t element = 0;
   int side = 0;
   double from = 0, to = 0, their_from = 0, their_to = 0;
+
+  /// The neighbour's position of position x on this side, and the inverse.
+  double theirs(double x) const {
+    return their_from + (x - from) * (their_to - their_from) / (to - from);
+  }
+  double ours(double y) const {
+    return from + (y - their_from) * (to - from) / (their_to - their_from);
+  }
 };
+
+/// The piece of a side's neighbours (in order along it) covering position x, the later one where
+/// two meet; nullptr where the side lies on the domain boundary.
+inline const SideNeighbour* piece_at(std::span<const SideNeighbour> pieces, double x) {
+  const SideNeighbour* at = nullptr;
+  for (const SideNeighbour& n : pieces)
+    if (n.from <= x && x <= n.to) at = &n;
+  return at;
+}
 
 /// The (u, v) of position x along side k of a patch (as SideNeighbour numbers them).
 constexpr std::array<double, 2> side_point(int k, double x) {

@@ -250,9 +250,7 @@ class Sectioner {
       for (std::size_t i = 0; i + 1 < list.size(); ++i) {
         // A segment no neighbour covers is on the domain boundary.
         const double mid = 0.5 * (list[i].x + list[i + 1].x);
-        bool covered = false;
-        for (const SideNeighbour& p : pieces) covered |= p.from <= mid && mid <= p.to;
-        if (!covered) link(node_point(list[i].node), node_point(list[i + 1].node));
+        if (!piece_at(pieces, mid)) link(node_point(list[i].node), node_point(list[i + 1].node));
       }
     }
   }
