@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 #include <thread>
 
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
+#include "loftsman/knots/builders.h"
 #include "support/random_tmesh.h"
 
 namespace loftsman {
@@ -121,6 +123,39 @@ TEST(SurfaceEvaluator, ALocationOfNoElementIsRefused) {
   EXPECT_THROW(ev.point(bad), InvalidInput);
   EXPECT_THROW(ev.evaluate(bad), InvalidInput);
   EXPECT_THROW(ev.locate({ev.bounds().s1 + 1, 0}), InvalidInput);
+}
+
+// A domain's edge is a sum of knot intervals: knots 0, k/n, m/n, 1 can give an edge one rounding
+// short of 1. Parameters on the edge as the user knows it (1) are on the surface's edge, in both
+// evaluators; a parameter truly outside is still refused.
+TEST(SurfaceEvaluator, TheDomainsEdgeIsExactToRounding) {
+  std::optional<TSpline> found;
+  for (int n = 5; n < 40 && !found; ++n)
+    for (int k = 1; k + 1 < n && !found; ++k)
+      for (int m = k + 1; m < n && !found; ++m) {
+        TensorGrid g{6,
+                     4,
+                     {},
+                     {},
+                     {0, 0, 0, 0, double(k) / n, double(m) / n, 1, 1, 1, 1},
+                     {0, 0, 0, 0, 1, 1, 1, 1}};
+        for (int j = 0; j < g.nv; ++j)
+          for (int i = 0; i < g.nu; ++i) g.points.push_back({double(i), double(j), 0.1 * i * j});
+        TSpline ts = tspline_from_tensor_grid(g);
+        if (BezierMesh(ts).bounds().s1 != 1) found = std::move(ts);
+      }
+  ASSERT_TRUE(found.has_value()) << "no knot vector whose interval sum rounds";
+  const BezierMesh bm(*found);
+  const SurfaceEvaluator ev(bm);
+  const DirectEvaluator de(*found);
+  const Param edge{bm.bounds().s1, 1};
+  for (const Param p : {Param{1, 0}, Param{1, 0.5}, Param{1, 1}}) {
+    const Param on{edge.s, p.t};
+    EXPECT_EQ(ev.point(p), ev.point(on));
+    EXPECT_LE(distance(de.point(p), ev.point(on)), 1e-14);
+  }
+  EXPECT_THROW(ev.point({1 + 1e-9, 0.5}), InvalidInput);
+  EXPECT_THROW(de.point({1 + 1e-9, 0.5}), InvalidInput);
 }
 
 }  // namespace

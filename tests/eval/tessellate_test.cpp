@@ -49,7 +49,16 @@ TEST(Tessellate, UniformIsWatertightAndOnTheSurface) {
     expect_watertight(m, bm.bounds());
     DirectEvaluator de(*ts);
     for (std::size_t v = 0; v < m.positions.size(); v += 7) {
-      const SurfacePoint sp = de.evaluate(m.params[v]);
+      // Normals and curvature may jump across element sides (zero intervals): a vertex there has
+      // those of the element it was evaluated in, the one-sided limit from inside it (on a chart
+      // surface an element's u and v run along s and t).
+      const SurfaceLocation& l = m.locations[v];
+      EXPECT_EQ(bm.chart_param(l).s, m.params[v].s);
+      EXPECT_EQ(bm.chart_param(l).t, m.params[v].t);
+      auto inside = [](double x) {
+        return x == 0 ? Approach::kFromAbove : x == 1 ? Approach::kFromBelow : Approach::kAuto;
+      };
+      const SurfacePoint sp = de.evaluate(m.params[v], {inside(l.u), inside(l.v)});
       EXPECT_LE(distance(sp.p, m.positions[v]), 1e-12 * 10);
       EXPECT_LE(norm(sp.normal.as_vec() - m.normals[v].as_vec()), 1e-9);
       EXPECT_NEAR(sp.k1, m.k1[v], 1e-7 * std::max(1.0, std::abs(sp.k1)));
@@ -106,6 +115,7 @@ TEST(Tessellate, RejectsBadOptions) {
   BezierMesh bm(*ts);
   EXPECT_THROW(tessellate(bm, {.segments_per_span = 0}), InvalidInput);
   EXPECT_THROW(tessellate(bm, {.chordal_tolerance = -1}), InvalidInput);
+  EXPECT_THROW(tessellate(bm, {.chordal_tolerance = 0.1, .max_aspect = 0.5}), InvalidInput);
 }
 
 }  // namespace

@@ -11,16 +11,12 @@ double squared(const Vec3& v) {
   return dot(v, v);
 }
 
-Param clamp_to(const ParamBox& b, Param p) {
-  return {std::clamp(p.s, b.s0, b.s1), std::clamp(p.t, b.t0, b.t1)};
-}
-
 }  // namespace
 
 FootPoint closest_point_from(const SurfaceEvaluator& ev, const Point3& q, Param start,
                              int iterations) {
   const ParamBox b = ev.bounds();
-  Param p = clamp_to(b, start);
+  Param p = b.clamp(start);
   SurfaceDerivatives d = ev.derivatives(p);
   double dist2 = squared(d.p - q);
   for (int it = 0; it < iterations; ++it) {
@@ -43,7 +39,7 @@ FootPoint closest_point_from(const SurfaceEvaluator& ev, const Point3& q, Param 
     // Damped: halve the step until the distance does not grow.
     bool improved = false;
     for (int h = 0; h < 30; ++h) {
-      const Param n = clamp_to(b, {p.s + ds, p.t + dt});
+      const Param n = b.clamp({p.s + ds, p.t + dt});
       const SurfaceDerivatives dn = ev.derivatives(n);
       const double n2 = squared(dn.p - q);
       if (n2 <= dist2) {

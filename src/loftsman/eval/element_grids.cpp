@@ -18,6 +18,20 @@ std::uint32_t slot(std::uint32_t e, int corner) {
 
 }  // namespace
 
+std::array<double, 2> polygon_lengths(const BezierPatch& q) {
+  std::array<double, 2> ext{0, 0};
+  for (std::size_t a = 0; a < 4; ++a) {
+    double lu = 0, lv = 0;
+    for (std::size_t b = 0; b < 3; ++b) {
+      lu += distance(q[b + 4 * a].project(), q[b + 1 + 4 * a].project());
+      lv += distance(q[a + 4 * b].project(), q[a + 4 * b + 4].project());
+    }
+    ext[0] = std::max(ext[0], lu);
+    ext[1] = std::max(ext[1], lv);
+  }
+  return ext;
+}
+
 ElementGrids::ElementGrids(const BezierMesh& mesh, std::vector<int> ku, std::vector<int> kv,
                            std::span<const std::uint32_t> used)
     : mesh_(mesh), ku_(std::move(ku)), kv_(std::move(kv)) {

@@ -24,6 +24,10 @@
 
 namespace loftsman {
 
+/// The longest control-polygon row (along u) and column (along v) of a patch: bounds on the
+/// length of every isoparametric curve, so cells of extent / k are at most that long.
+std::array<double, 2> polygon_lengths(const BezierPatch& q);
+
 class ElementGrids {
  public:
   /// A node on a side of an element, at position x in [0, 1] along the side (SideNeighbour's

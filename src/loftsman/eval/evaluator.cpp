@@ -7,6 +7,7 @@
 #include "loftsman/basis/bspline.h"
 #include "loftsman/core/errors.h"
 #include "loftsman/core/format.h"
+#include "loftsman/core/tolerances.h"
 #include "loftsman/knots/validate.h"
 
 namespace loftsman {
@@ -44,7 +45,8 @@ DirectEvaluator::DirectEvaluator(const TSpline& ts) : ts_(&ts) {
   for (std::size_t f = 0; f < par.face_box.size(); ++f)
     if (par.face_in_domain[f]) face_boxes_.push_back(par.face_box[f]);
   bounds_ = par.domain;
-  if (face_boxes_.empty()) throw InvalidModel("the surface has no face of positive area in parameter space");
+  if (face_boxes_.empty())
+    throw InvalidModel("the surface has no face of positive area in parameter space");
 
   // Bucket grids over the domain: about one face per cell.
   auto setup = [&](Grid& g) {
@@ -64,16 +66,19 @@ DirectEvaluator::DirectEvaluator(const TSpline& ts) : ts_(&ts) {
   };
   setup(face_grid_);
   setup(support_grid_);
-  for (std::size_t f = 0; f < face_boxes_.size(); ++f) insert(face_grid_, face_boxes_[f], static_cast<std::uint32_t>(f));
+  for (std::size_t f = 0; f < face_boxes_.size(); ++f)
+    insert(face_grid_, face_boxes_[f], static_cast<std::uint32_t>(f));
   for (std::size_t v = 0; v < knots_.size(); ++v) {
     if (m.is_isolated(VertexId(v))) continue;
     const ParamBox sup = knots_[v].support();
-    if (sup.s1 < bounds_.s0 || sup.s0 > bounds_.s1 || sup.t1 < bounds_.t0 || sup.t0 > bounds_.t1) continue;
+    if (sup.s1 < bounds_.s0 || sup.s0 > bounds_.s1 || sup.t1 < bounds_.t0 || sup.t0 > bounds_.t1)
+      continue;
     insert(support_grid_, sup, static_cast<std::uint32_t>(v));
   }
 }
 
 FaceId DirectEvaluator::find_face(Param p) const {
+  p = bounds_.snap_in(p, tol::kKnotRelative);
   int best = -1, best_score = -1;
   for (std::uint32_t f : face_grid_.at(p)) {
     const ParamBox& b = face_boxes_[f];
@@ -87,20 +92,24 @@ FaceId DirectEvaluator::find_face(Param p) const {
   return best < 0 ? FaceId() : FaceId(best);
 }
 
-bool DirectEvaluator::in_domain(Param p) const { return find_face(p).is_valid(); }
+bool DirectEvaluator::in_domain(Param p) const {
+  return find_face(p).is_valid();
+}
 
 HomogeneousJet DirectEvaluator::homogeneous(Param p, const EvalOptions& opt) const {
+  p = bounds_.snap_in(p, tol::kKnotRelative);
   const FaceId f = find_face(p);
   if (!f.is_valid())
-    throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) + ") is outside the surface's domain [" +
-                       fmt(bounds_.s0) + ", " + fmt(bounds_.s1) + "] x [" + fmt(bounds_.t0) + ", " +
-                       fmt(bounds_.t1) + "]");
+    throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) +
+                       ") is outside the surface's domain [" + fmt(bounds_.s0) + ", " +
+                       fmt(bounds_.s1) + "] x [" + fmt(bounds_.t0) + ", " + fmt(bounds_.t1) + "]");
   const ParamBox& b = face_boxes_[f.idx()];
   const Side ss = side_for(opt.s_side, !(p.s < b.s1));
   const Side st = side_for(opt.t_side, !(p.t < b.t1));
   auto outside = [&](const char* what, double at) {
-    throw InvalidInput(std::string("there is no surface ") + what + " = " + fmt(at) +
-                       " (the edge of the domain); approach it from inside, or use Approach::kAuto");
+    throw InvalidInput(
+        std::string("there is no surface ") + what + " = " + fmt(at) +
+        " (the edge of the domain); approach it from inside, or use Approach::kAuto");
   };
   if (opt.s_side == Approach::kFromBelow && p.s == bounds_.s0) outside("below s", p.s);
   if (opt.s_side == Approach::kFromAbove && p.s == bounds_.s1) outside("above s", p.s);
@@ -133,7 +142,9 @@ SurfaceDerivatives DirectEvaluator::derivatives(Param p, const EvalOptions& opt)
   return rational_derivatives(h);
 }
 
-Point3 DirectEvaluator::point(Param p, const EvalOptions& opt) const { return derivatives(p, opt).p; }
+Point3 DirectEvaluator::point(Param p, const EvalOptions& opt) const {
+  return derivatives(p, opt).p;
+}
 
 SurfacePoint DirectEvaluator::evaluate(Param p, const EvalOptions& opt) const {
   return differential_geometry(derivatives(p, opt));
@@ -146,9 +157,11 @@ void DirectEvaluator::evaluate(std::span<const Param> params, std::span<SurfaceP
   for (std::size_t i = 0; i < params.size(); ++i) out[i] = evaluate(params[i]);
 }
 
-std::vector<std::pair<VertexId, double>> DirectEvaluator::basis_at(Param p, const EvalOptions& opt) const {
+std::vector<std::pair<VertexId, double>> DirectEvaluator::basis_at(Param p,
+                                                                   const EvalOptions& opt) const {
   const FaceId f = find_face(p);
-  if (!f.is_valid()) throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) + ") is outside the domain");
+  if (!f.is_valid())
+    throw InvalidInput("parameter (" + fmt(p.s) + ", " + fmt(p.t) + ") is outside the domain");
   const ParamBox& b = face_boxes_[f.idx()];
   const Side ss = side_for(opt.s_side, !(p.s < b.s1));
   const Side st = side_for(opt.t_side, !(p.t < b.t1));

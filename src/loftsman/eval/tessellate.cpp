@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/eval/element_grids.h"
 
 namespace loftsman {
 namespace {
@@ -20,131 +22,183 @@ double second_difference_bound(const std::array<HPoint, 16>& q, bool along_u) {
   return 6.0 * m;
 }
 
+using LoopNode = ElementGrids::LoopNode;
+
+// The points of the grid nodes, evaluated once each.
+class NodePoints {
+ public:
+  NodePoints(const SurfaceEvaluator& ev, ElementGrids& g) : ev_(ev), g_(g) {}
+  const Point3& operator()(int node) {
+    if (done_.size() <= static_cast<std::size_t>(node)) {
+      done_.resize(g_.n_nodes(), 0);
+      p_.resize(g_.n_nodes());
+    }
+    if (!done_[static_cast<std::size_t>(node)]) {
+      p_[static_cast<std::size_t>(node)] = ev_.point(g_.location(node));
+      done_[static_cast<std::size_t>(node)] = 1;
+    }
+    return p_[static_cast<std::size_t>(node)];
+  }
+
+ private:
+  const SurfaceEvaluator& ev_;
+  ElementGrids& g_;
+  std::vector<Point3> p_;
+  std::vector<char> done_;
+};
+
 }  // namespace
 
 TriangleMesh tessellate(const BezierMesh& mesh, const TessellateOptions& opt) {
   if (opt.segments_per_span < 1) throw InvalidInput("tessellate: segments_per_span must be >= 1");
   if (!(opt.chordal_tolerance >= 0) || opt.max_segments_per_span < 1)
     throw InvalidInput("tessellate: the chordal tolerance must be >= 0 and the segment cap >= 1");
-  const auto& S = mesh.s_lines();
-  const auto& T = mesh.t_lines();
-  const std::size_t ci = S.size() - 1, cj = T.size() - 1;
+  if (!(opt.max_aspect == 0 || opt.max_aspect >= 1))
+    throw InvalidInput("tessellate: max_aspect must be 0 (no limit) or >= 1");
+  const std::size_t ne = mesh.n_elements();
+  std::vector<std::uint32_t> all(ne);
+  std::iota(all.begin(), all.end(), 0u);
+  const bool adaptive = opt.chordal_tolerance > 0;
 
-  // Segments per cell column and row.
-  std::vector<int> ns(ci, opt.segments_per_span), nt(cj, opt.segments_per_span);
-  if (opt.chordal_tolerance > 0) {
-    std::fill(ns.begin(), ns.end(), 1);
-    std::fill(nt.begin(), nt.end(), 1);
-    for (std::size_t j = 0; j < cj; ++j)
-      for (std::size_t i = 0; i < ci; ++i) {
-        const std::int32_t e = mesh.cell_element(i, j);
-        if (e < 0) continue;
-        const BezierElement& el = mesh.element(static_cast<std::size_t>(e));
-        // The cell is a fraction of the element: scale the element's bound to the cell's span.
-        const double fu = (S[i + 1] - S[i]) / el.box.width(), fv = (T[j + 1] - T[j]) / el.box.height();
-        const double mu = second_difference_bound(el.patch, true) * fu * fu;
-        const double mv = second_difference_bound(el.patch, false) * fv * fv;
-        // Linear interpolation error of a C2 curve over n segments: <= M / (8 n^2).
-        auto need = [&](double m) {
-          return std::clamp(static_cast<int>(std::ceil(std::sqrt(m / (8.0 * opt.chordal_tolerance)))), 1,
-                            opt.max_segments_per_span);
-        };
-        ns[i] = std::max(ns[i], need(mu));
-        nt[j] = std::max(nt[j], need(mv));
+  // Segments per element along u and v.
+  std::vector<int> ku(ne, opt.segments_per_span), kv(ne, opt.segments_per_span);
+  if (adaptive)
+    for (std::size_t e = 0; e < ne; ++e) {
+      const BezierPatch& q = mesh.element(e).patch;
+      // Linear interpolation error of a C2 curve over n segments: <= M / (8 n^2).
+      auto need = [&](double m) {
+        return std::clamp(static_cast<int>(std::ceil(std::sqrt(m / (8.0 * opt.chordal_tolerance)))),
+                          1, opt.max_segments_per_span);
+      };
+      ku[e] = need(second_difference_bound(q, true));
+      kv[e] = need(second_difference_bound(q, false));
+    }
+  // Cells no longer than max_edge, and no more than max_aspect times longer than wide.
+  double max_edge = opt.max_edge;
+  if (max_edge == 0) {
+    Point3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (std::size_t e = 0; e < ne; ++e)
+      for (const HPoint& h : mesh.element(e).patch) {
+        const Point3 p = h.project();
+        for (std::size_t k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], p[k]);
+          hi[k] = std::max(hi[k], p[k]);
+        }
       }
+    max_edge = distance(lo, hi) / 64;
   }
-  // The parameter grid: knot lines plus the subdivisions of each span.
-  std::vector<double> su, tv;
-  std::vector<std::size_t> s_first(ci + 1), t_first(cj + 1);
-  auto build_grid = [&] {
-    su.clear();
-    tv.clear();
-    for (std::size_t i = 0; i < ci; ++i) {
-      s_first[i] = su.size();
-      for (int k = 0; k < ns[i]; ++k) su.push_back(S[i] + (S[i + 1] - S[i]) * k / ns[i]);
+  auto bound_cells = [&] {
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto len = polygon_lengths(mesh.element(e).patch);
+      auto more = [&](int& n, double want) {
+        want = std::ceil(want);
+        if (want > n) n = static_cast<int>(std::min<double>(want, opt.max_segments_per_span));
+      };
+      if (max_edge > 0) {
+        more(ku[e], len[0] / max_edge);
+        more(kv[e], len[1] / max_edge);
+      }
+      if (opt.max_aspect == 0) continue;
+      // Not below max_edge / max_aspect: a sliver (an element between close knots of a CAD
+      // NURBS) is thin whatever the count along it, and its nodes are its neighbours' too.
+      const double shortest = max_edge > 0 ? max_edge / opt.max_aspect : 0;
+      const double cu = len[0] / ku[e], cv = len[1] / kv[e];
+      if (cu > opt.max_aspect * cv && cv > 0)
+        more(ku[e], len[0] / std::max(opt.max_aspect * cv, shortest));
+      if (cv > opt.max_aspect * cu && cu > 0)
+        more(kv[e], len[1] / std::max(opt.max_aspect * cu, shortest));
     }
-    s_first[ci] = su.size();
-    su.push_back(S.back());
-    for (std::size_t j = 0; j < cj; ++j) {
-      t_first[j] = tv.size();
-      for (int k = 0; k < nt[j]; ++k) tv.push_back(T[j] + (T[j + 1] - T[j]) * k / nt[j]);
-    }
-    t_first[cj] = tv.size();
-    tv.push_back(T.back());
   };
-  build_grid();
+  if (adaptive) bound_cells();
   SurfaceEvaluator ev(mesh);
+  std::vector<LoopNode> loop;
 
   // The estimate is a bound for polynomial patches only (weights bend the bound, and diagonals
-  // see the twist): measure the chord error at the midpoints of every sub-quad's sides and
-  // diagonals, and refine the columns and rows where it is exceeded, until it holds.
-  for (int iter = 0; opt.chordal_tolerance > 0 && iter < 12; ++iter) {
-    std::vector<double> err_s(ci, 0.0), err_t(cj, 0.0);
-    auto chord_error = [&](Param a, Param b) {
-      const Point3 pa = ev.point(a), pb = ev.point(b);
-      const Point3 mid = ev.point({0.5 * (a.s + b.s), 0.5 * (a.t + b.t)});
-      return distance(mid, pa + (pb - pa) * 0.5);
-    };
-    bool ok = true;
-    for (std::size_t j = 0; j < cj; ++j)
-      for (std::size_t i = 0; i < ci; ++i) {
-        if (mesh.cell_element(i, j) < 0) continue;
-        for (std::size_t b = t_first[j]; b < t_first[j + 1]; ++b)
-          for (std::size_t a = s_first[i]; a < s_first[i + 1]; ++a) {
-            const Param p00{su[a], tv[b]}, p10{su[a + 1], tv[b]}, p01{su[a], tv[b + 1]}, p11{su[a + 1], tv[b + 1]};
-            const double es = std::max(chord_error(p00, p10), chord_error(p01, p11));
-            const double et = std::max(chord_error(p00, p01), chord_error(p10, p11));
-            const double ed = std::max(chord_error(p00, p11), chord_error(p10, p01));
-            err_s[i] = std::max({err_s[i], es, ed});
-            err_t[j] = std::max({err_t[j], et, ed});
+  // see the twist): measure the chord error at the midpoints of every triangle edge a cell will
+  // have, and refine the elements where it is exceeded, until it holds.
+  for (int iter = 0; adaptive && iter < 12; ++iter) {
+    ElementGrids grids(mesh, ku, kv, all);
+    NodePoints at(ev, grids);
+    std::vector<double> err_u(ne, 0.0), err_v(ne, 0.0);
+    for (std::uint32_t e = 0; e < ne; ++e) {
+      auto chord = [&](const Point3& pa, const Point3& pb, double u, double v) {
+        return distance(ev.point(SurfaceLocation(e, u, v)), pa + (pb - pa) * 0.5);
+      };
+      auto edge = [&](const LoopNode& a, const LoopNode& b) {
+        return chord(at(a.node), at(b.node), 0.5 * (a.u + b.u), 0.5 * (a.v + b.v));
+      };
+      for (int b = 0; b < kv[e]; ++b)
+        for (int a = 0; a < ku[e]; ++a) {
+          grids.cell_loop(e, a, b, loop);
+          double eu = 0, ev_ = 0, ed = 0;
+          if (loop.size() == 4) {
+            eu = std::max(edge(loop[0], loop[1]), edge(loop[3], loop[2]));
+            ev_ = std::max(edge(loop[1], loop[2]), edge(loop[0], loop[3]));
+            ed = std::max(edge(loop[0], loop[2]), edge(loop[1], loop[3]));
+          } else {
+            const double uc = (a + 0.5) / ku[e], vc = (b + 0.5) / kv[e];
+            const Point3 c = ev.point(SurfaceLocation(e, uc, vc));
+            for (std::size_t i = 0; i < loop.size(); ++i) {
+              const LoopNode& p = loop[i];
+              ed = std::max({ed, edge(p, loop[(i + 1) % loop.size()]),
+                             chord(c, at(p.node), 0.5 * (uc + p.u), 0.5 * (vc + p.v))});
+            }
           }
-      }
-    auto grow = [&](std::vector<int>& n, const std::vector<double>& err) {
-      for (std::size_t k = 0; k < n.size(); ++k)
-        if (err[k] > opt.chordal_tolerance && n[k] < opt.max_segments_per_span) {
-          ok = false;
-          // Chord error falls with the square of the segment length.
-          const double f = std::sqrt(err[k] / opt.chordal_tolerance) * 1.1;
-          n[k] = std::min(opt.max_segments_per_span, std::max(n[k] + 1, static_cast<int>(std::ceil(n[k] * f))));
+          err_u[e] = std::max({err_u[e], eu, ed});
+          err_v[e] = std::max({err_v[e], ev_, ed});
         }
+    }
+    bool ok = true;
+    auto grow = [&](int& n, double err) {
+      if (err > opt.chordal_tolerance && n < opt.max_segments_per_span) {
+        ok = false;
+        // Chord error falls with the square of the segment length.
+        const double f = std::sqrt(err / opt.chordal_tolerance) * 1.1;
+        n = std::min(opt.max_segments_per_span,
+                     std::max(n + 1, static_cast<int>(std::ceil(n * f))));
+      }
     };
-    grow(ns, err_s);
-    grow(nt, err_t);
+    for (std::size_t e = 0; e < ne; ++e) {
+      grow(ku[e], err_u[e]);
+      grow(kv[e], err_v[e]);
+    }
     if (ok) break;
-    build_grid();
+    bound_cells();
   }
 
-  // Which grid nodes are used: corners of sub-quads in cells inside the domain.
-  const std::size_t nu = su.size(), nv = tv.size();
-  std::vector<std::uint32_t> node(nu * nv, UINT32_MAX);
+  ElementGrids grids(mesh, ku, kv, all);
   TriangleMesh out;
-  auto node_id = [&](std::size_t a, std::size_t b) {
-    std::uint32_t& id = node[a + nu * b];
-    if (id == UINT32_MAX) {
-      id = static_cast<std::uint32_t>(out.positions.size());
-      const Param p{su[a], tv[b]};
-      out.params.push_back(p);
-      if (opt.curvature) {
-        const SurfacePoint sp = ev.evaluate(p);
-        out.positions.push_back(sp.p);
-        out.normals.push_back(sp.normal);
-        out.k1.push_back(sp.k1);
-        out.k2.push_back(sp.k2);
-      } else {
-        const PointNormal pn = ev.point_normal(p);
-        out.positions.push_back(pn.p);
-        out.normals.push_back(pn.n);
-      }
+  auto add_vertex = [&](const SurfaceLocation& l) {
+    const auto id = static_cast<std::uint32_t>(out.positions.size());
+    out.locations.push_back(l);
+    out.params.push_back(mesh.chart_param(l));
+    if (opt.curvature) {
+      const SurfacePoint sp = ev.evaluate(l);
+      out.positions.push_back(sp.p);
+      out.normals.push_back(sp.normal);
+      out.k1.push_back(sp.k1);
+      out.k2.push_back(sp.k2);
+    } else {
+      const PointNormal pn = ev.point_normal(l);
+      out.positions.push_back(pn.p);
+      out.normals.push_back(pn.n);
     }
     return id;
   };
-  for (std::size_t j = 0; j < cj; ++j)
-    for (std::size_t i = 0; i < ci; ++i) {
-      if (mesh.cell_element(i, j) < 0) continue;
-      for (std::size_t b = t_first[j]; b < t_first[j + 1]; ++b)
-        for (std::size_t a = s_first[i]; a < s_first[i + 1]; ++a) {
-          const std::uint32_t v00 = node_id(a, b), v10 = node_id(a + 1, b), v01 = node_id(a, b + 1),
-                              v11 = node_id(a + 1, b + 1);
+  std::vector<std::uint32_t> vertex;  // output vertex of each grid node
+  auto vertex_of = [&](int node) {
+    if (vertex.size() <= static_cast<std::size_t>(node)) vertex.resize(grids.n_nodes(), UINT32_MAX);
+    std::uint32_t& id = vertex[static_cast<std::size_t>(node)];
+    if (id == UINT32_MAX) id = add_vertex(grids.location(node));
+    return id;
+  };
+  for (std::uint32_t e = 0; e < ne; ++e)
+    for (int b = 0; b < kv[e]; ++b)
+      for (int a = 0; a < ku[e]; ++a) {
+        grids.cell_loop(e, a, b, loop);
+        if (loop.size() == 4) {
+          const std::uint32_t v00 = vertex_of(loop[0].node), v10 = vertex_of(loop[1].node),
+                              v11 = vertex_of(loop[2].node), v01 = vertex_of(loop[3].node);
           // Split along the shorter diagonal in model space (better triangles on sheared patches).
           const double d0 = distance(out.positions[v00], out.positions[v11]);
           const double d1 = distance(out.positions[v10], out.positions[v01]);
@@ -155,8 +209,16 @@ TriangleMesh tessellate(const BezierMesh& mesh, const TessellateOptions& opt) {
             out.triangles.push_back({v00, v10, v01});
             out.triangles.push_back({v10, v11, v01});
           }
+          continue;
         }
-    }
+        // Vertices of neighbours' grids on its sides: a fan about the cell's centre.
+        std::vector<std::uint32_t> ring(loop.size());
+        for (std::size_t i = 0; i < loop.size(); ++i) ring[i] = vertex_of(loop[i].node);
+        const std::uint32_t c =
+            add_vertex(SurfaceLocation(e, (a + 0.5) / ku[e], (b + 0.5) / kv[e]));
+        for (std::size_t i = 0; i < ring.size(); ++i)
+          out.triangles.push_back({c, ring[i], ring[(i + 1) % ring.size()]});
+      }
   return out;
 }
 

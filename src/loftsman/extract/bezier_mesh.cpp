@@ -9,6 +9,7 @@
 #include "loftsman/basis/bernstein.h"
 #include "loftsman/core/errors.h"
 #include "loftsman/core/parallel.h"
+#include "loftsman/core/tolerances.h"
 #include "loftsman/knots/validate.h"
 
 namespace loftsman {
@@ -423,6 +424,7 @@ std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexI
 }
 
 std::int64_t BezierMesh::find(Param p) const {
+  p = bounds_.snap_in(p, tol::kKnotRelative);
   if (!(p.s >= bounds_.s0 && p.s <= bounds_.s1 && p.t >= bounds_.t0 && p.t <= bounds_.t1))
     return -1;
   const int ci = static_cast<int>(s_lines_.size()) - 1;
@@ -467,6 +469,7 @@ OperatorKind BezierMesh::operator_kind(std::size_t e) const {
 }
 
 std::optional<SurfaceLocation> BezierMesh::locate(Param p) const {
+  p = bounds_.snap_in(p, tol::kKnotRelative);
   const std::int64_t e = find(p);
   if (e < 0) return std::nullopt;
   const ParamBox& b = boxes_[static_cast<std::size_t>(e)];
@@ -561,7 +564,10 @@ SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double
     }
     // The rest of the step along this side and out through it, in knot lengths.
     const double lu = boxes_[l.element].width(), lv = boxes_[l.element].height();
-    const double along = side == 0 ? ru * lu : side == 1 ? rv * lv : side == 2 ? -ru * lu : -rv * lv;
+    const double along = side == 0   ? ru * lu
+                         : side == 1 ? rv * lv
+                         : side == 2 ? -ru * lu
+                                     : -rv * lv;
     const double out = side == 0 ? -rv * lv : side == 1 ? ru * lu : side == 2 ? rv * lv : -ru * lu;
     // The neighbour's side runs the other way; "out" of this element is "in" to that one.
     const int k = next->side;

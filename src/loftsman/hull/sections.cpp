@@ -37,25 +37,6 @@ double mesh_size(const BezierMesh& mesh) {
   return std::max(distance(lo, hi), std::numeric_limits<double>::min());
 }
 
-// The longest control-polygon row (along u) and column (along v) of a patch: bounds on the length
-// of every isoparametric curve, so a cell of extent / k is at most max_step long when k is
-// extent / max_step.
-std::array<double, 2> polygon_extent(const BezierPatch& q) {
-  std::array<double, 2> ext{0, 0};
-  for (int a = 0; a < 4; ++a) {
-    double lu = 0, lv = 0;
-    for (int b = 0; b < 3; ++b) {
-      lu += distance(q[static_cast<std::size_t>(b + 4 * a)].project(),
-                     q[static_cast<std::size_t>(b + 1 + 4 * a)].project());
-      lv += distance(q[static_cast<std::size_t>(a + 4 * b)].project(),
-                     q[static_cast<std::size_t>(a + 4 * b + 4)].project());
-    }
-    ext[0] = std::max(ext[0], lu);
-    ext[1] = std::max(ext[1], lv);
-  }
-  return ext;
-}
-
 class Sectioner {
  public:
   Sectioner(const BezierMesh& mesh, const Plane& plane, const SectionOptions& o)
@@ -97,7 +78,7 @@ class Sectioner {
       bool in_plane_side = false;
       for (int side = 0; side < 4; ++side) in_plane_side |= side_in_plane(q, c, side);
       if (!crossing_[e] && !in_plane_side) continue;
-      const auto ext = polygon_extent(q);
+      const auto ext = polygon_lengths(q);
       ku[e] = cells(ext[0]);
       kv[e] = cells(ext[1]);
       refined_.push_back(static_cast<std::uint32_t>(e));

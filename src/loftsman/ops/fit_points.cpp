@@ -168,14 +168,20 @@ TSpline fit_points(const TSpline& base, std::span<const Point3> points, const Po
     throw InvalidInput("fit_points: " + why);
   const std::size_t np = points.size();
   // Parameters: foot points on the base.
+  // Each point's base normal there: the side of the surface the fit must face the same way.
   std::vector<Param> uv(np);
+  std::vector<Vec3> base_normal(np);
   ParamBox dom;
   {
     const BezierMesh bm(base);
     const SurfaceEvaluator ev(bm);
     dom = bm.bounds();
-    for (std::size_t k = 0; k < np; ++k) uv[k] = closest_point(bm, ev, points[k]).uv;
+    for (std::size_t k = 0; k < np; ++k) {
+      uv[k] = closest_point(bm, ev, points[k]).uv;
+      base_normal[k] = ev.point_normal(uv[k]).n.as_vec();
+    }
   }
+  const std::vector<Param> base_uv = uv;
   // (Not with the outline kept: a crease row meeting a side fitted to the points folded the fit
   // there, the demo hull's chine at its transom.)
   const bool creases = o.keep_creases && o.boundary_points.empty();
@@ -233,41 +239,37 @@ TSpline fit_points(const TSpline& base, std::span<const Point3> points, const Po
     }
     // Parameter correction and the deviations: foot points on the new fit.
     double worst = 0, sum = 0;
+    ParamBox fdom;  // the base's domain to rounding (its edges are sums of knot intervals)
     {
       const BezierMesh fm(fit);
       const SurfaceEvaluator ev(fm);
+      fdom = fm.bounds();
+      auto reversed = [&](const FootPoint& f, std::size_t k) {
+        return dot(ev.point_normal(f.uv).n.as_vec(), base_normal[k]) < 0;
+      };
       for (std::size_t k = 0; k < np; ++k) {
         FootPoint f = closest_point_from(ev, points[k], uv[k], o.correction_steps);
         // Beyond the tolerance a tracked foot point held against the domain's edge may be stuck
         // there (near a corner): a global search may find a nearer one.
         const bool at_edge =
-            f.uv.s == dom.s0 || f.uv.s == dom.s1 || f.uv.t == dom.t0 || f.uv.t == dom.t1;
+            !(f.uv.s > fdom.s0 && f.uv.s < fdom.s1 && f.uv.t > fdom.t0 && f.uv.t < fdom.t1);
         if (f.distance > o.tolerance && at_edge)
           if (const FootPoint g = closest_point(fm, ev, points[k]); g.distance < f.distance) f = g;
+        // A foot point where the fit faces away from the base lies on a sheet folded back over
+        // the data (least squares on parameters that drifted out of order): the point goes back
+        // to its base parameters (to the foot point tracked from them where the fit faces the
+        // right way there), its deviation the distance there, until the fold is gone.
+        if (reversed(f, k)) {
+          const FootPoint g = closest_point_from(ev, points[k], base_uv[k], o.correction_steps);
+          f = !reversed(g, k) ? g
+                              : FootPoint{base_uv[k], ev.point(base_uv[k]),
+                                          distance(ev.point(base_uv[k]), points[k])};
+        }
         uv[k] = f.uv;
         err[k] = f.distance;
         worst = std::max(worst, f.distance);
         sum += f.distance * f.distance;
       }
-    }
-    // Within the tolerance by the tracked foot points: check them against a global search. A
-    // point whose tracked foot point is far nearer than any the search finds sits on a narrow
-    // fold of the fit reaching out to it (least squares with parameters that drifted onto it):
-    // it takes the searched foot point, and the rounds go on from there.
-    if (worst <= o.tolerance) {
-      const BezierMesh fm(fit);
-      const SurfaceEvaluator ev(fm);
-      double moved = 0;
-      for (std::size_t k = 0; k < np; ++k) {
-        const FootPoint g = closest_point(fm, ev, points[k]);
-        if (g.distance > err[k] + o.tolerance) {
-          sum += g.distance * g.distance - err[k] * err[k];
-          uv[k] = g.uv;
-          err[k] = g.distance;
-          moved = std::max(moved, g.distance);
-        }
-      }
-      worst = std::max(worst, moved);
     }
     rep.rounds = round;
     rep.max_deviation = worst;
@@ -282,7 +284,7 @@ TSpline fit_points(const TSpline& base, std::span<const Point3> points, const Po
     // Split the faces holding the worst points at their middle, across their longer side.
     const std::vector<ParamBox> boxes = fit_detail::face_boxes(fit);
     const std::vector<bool> bad = fit_detail::boxes_holding(
-        boxes, dom, uv, err, std::max(o.tolerance, o.split_fraction * worst));
+        boxes, fdom, uv, err, std::max(o.tolerance, o.split_fraction * worst));
     std::vector<KnotLine> lines;
     const double smallest = 1e-9 * std::max(dom.width(), dom.height());
     for (std::size_t f = 0; f < boxes.size(); ++f) {

@@ -6,10 +6,11 @@
 /// membrane term on the control net, which also fixes control points no point reaches), parameter
 /// correction (every point to its foot point on the new fit, Hoschek 1988) and exact local
 /// refinement (ops/refine.h) of the faces holding the worst points, split at their middle, until
-/// every point is within the tolerance of the fit (its foot-point distance). A fit within the
-/// tolerance is checked against a global foot-point search (eval/closest_point.h): points whose
-/// tracked foot point lies on a narrow fold reaching out to them take the searched one, and the
-/// rounds go on. Sides of the base can be held (hold_boundary), as simplify keeps its target's.
+/// every point is within the tolerance of the fit (its foot-point distance). A point whose foot
+/// point is where the fit faces away from the base (a sheet folded back over the data by
+/// parameters that drifted out of order) goes back to its base parameters, and its deviation is
+/// measured there, so the rounds go on until the fold is gone. Sides of the base can be held
+/// (hold_boundary), as simplify keeps its target's.
 
 #include <array>
 #include <cstddef>
