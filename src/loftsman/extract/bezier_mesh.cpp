@@ -191,8 +191,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // Merge cells into rectangles across unmarked sides (greedy, row by row). An L-shaped region has
   // no knot line inside, so splitting it anywhere is fine.
   cell_element_.assign(static_cast<std::size_t>(ci) * cj, -1);
-  std::vector<ParamBox> boxes;
-  std::vector<ElementFrame> frames;
+  boxes_.clear();
   for (int j = 0; j < cj; ++j)
     for (int i = 0; i < ci; ++i) {
       if (!inside[cell(i, j)] || cell_element_[cell(i, j)] >= 0) continue;
@@ -209,14 +208,20 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
                (x == i || !vmark[x + static_cast<std::size_t>(ns) * j1]);
         if (!ok) break;
       }
-      const auto id = static_cast<std::int32_t>(boxes.size());
+      const auto id = static_cast<std::int32_t>(boxes_.size());
       for (int y = j; y < j1; ++y)
         for (int x = i; x < i1; ++x) cell_element_[cell(x, y)] = id;
-      boxes.push_back({s_lines_[i], s_lines_[i1], t_lines_[j], t_lines_[j1]});
-      frames.push_back(element_frame(m, par, FaceId(cell_face[cell(i, j)]), boxes.back()));
+      boxes_.push_back({s_lines_[i], s_lines_[i1], t_lines_[j], t_lines_[j1]});
     }
-  boxes_.assign(boxes.begin(), boxes.end());
-  frames_.assign(frames.begin(), frames.end());
+  // Each element's frame, from the face of its lower-left cell.
+  frames_.resize(boxes_.size());
+  parallel_for(boxes_.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t e = begin; e < end; ++e) {
+      const ParamBox& b = boxes_[e];
+      const std::size_t c = cell(s_locate_.index(b.s0), t_locate_.index(b.t0));
+      frames_[e] = element_frame(m, par, FaceId(cell_face[c]), b);
+    }
+  });
   patches_.resize(boxes_.size());  // left unwritten: update_all fills them in parallel
   polynomial_.resize(boxes_.size());
 
