@@ -429,9 +429,10 @@ std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexI
 }
 
 std::int64_t BezierMesh::find(Param p) const {
-  p = bounds_.snap_in(p, tol::kKnotRelative);
-  if (!(p.s >= bounds_.s0 && p.s <= bounds_.s1 && p.t >= bounds_.t0 && p.t <= bounds_.t1))
-    return -1;
+  if (!bounds_.contains(p)) {  // on the edge to rounding, or outside
+    p = bounds_.snap_in(p, tol::kKnotRelative);
+    if (!bounds_.contains(p)) return -1;
+  }
   const int ci = static_cast<int>(s_lines_.size()) - 1;
   const int i = s_locate_.span(p.s), j = t_locate_.span(p.t);
   auto at = [&](int x, int y) {
@@ -474,7 +475,7 @@ OperatorKind BezierMesh::operator_kind(std::size_t e) const {
 }
 
 std::optional<SurfaceLocation> BezierMesh::locate(Param p) const {
-  p = bounds_.snap_in(p, tol::kKnotRelative);
+  if (!bounds_.contains(p)) p = bounds_.snap_in(p, tol::kKnotRelative);
   const std::int64_t e = find(p);
   if (e < 0) return std::nullopt;
   const ParamBox& b = boxes_[static_cast<std::size_t>(e)];
