@@ -239,7 +239,7 @@ TSpline fit_points(const TSpline& base, std::span<const Point3> points, const Po
     }
     // Parameter correction and the deviations: foot points on the new fit.
     double worst = 0, sum = 0;
-    ParamBox fdom;  // the base's domain to rounding (its edges are sums of knot intervals)
+    ParamBox fdom;  // the fit's domain: the base's to rounding (edges are sums of intervals)
     {
       const BezierMesh fm(fit);
       const SurfaceEvaluator ev(fm);
@@ -261,9 +261,12 @@ TSpline fit_points(const TSpline& base, std::span<const Point3> points, const Po
         // right way there), its deviation the distance there, until the fold is gone.
         if (reversed(f, k)) {
           const FootPoint g = closest_point_from(ev, points[k], base_uv[k], o.correction_steps);
-          f = !reversed(g, k) ? g
-                              : FootPoint{base_uv[k], ev.point(base_uv[k]),
-                                          distance(ev.point(base_uv[k]), points[k])};
+          if (!reversed(g, k)) {
+            f = g;
+          } else {
+            const Point3 at = ev.point(base_uv[k]);
+            f = {base_uv[k], at, distance(at, points[k])};
+          }
         }
         uv[k] = f.uv;
         err[k] = f.distance;
