@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "loftsman/core/errors.h"
@@ -30,6 +31,19 @@ std::array<double, 2> polygon_lengths(const BezierPatch& q) {
     ext[1] = std::max(ext[1], lv);
   }
   return ext;
+}
+
+double model_size(const BezierMesh& mesh) {
+  Point3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t e = 0; e < mesh.n_elements(); ++e)
+    for (const HPoint& h : mesh.element(e).patch) {
+      const Point3 p = h.project();
+      for (std::size_t k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], p[k]);
+        hi[k] = std::max(hi[k], p[k]);
+      }
+    }
+  return std::max(distance(lo, hi), std::numeric_limits<double>::min());
 }
 
 ElementGrids::ElementGrids(const BezierMesh& mesh, std::vector<int> ku, std::vector<int> kv,
@@ -93,8 +107,8 @@ void ElementGrids::unite(std::uint32_t a, std::uint32_t b) {
 // The corner slots at the two ends of piece n of side k of e: e's own corner where the piece
 // reaches the end of e's side, the neighbour's where it reaches the end of the neighbour's side;
 // kNone for neither (not possible for sides of rectangles).
-std::array<std::uint32_t, 2> ElementGrids::end_slots(std::uint32_t e, int k,
-                                                     const SideNeighbour& n, bool theirs) const {
+std::array<std::uint32_t, 2> ElementGrids::end_slots(std::uint32_t e, int k, const SideNeighbour& n,
+                                                     bool theirs) const {
   std::array<std::uint32_t, 2> s{kNone, kNone};
   if (!theirs) {
     if (n.from == 0) s[0] = slot(e, k);
@@ -262,7 +276,10 @@ int ElementGrids::grid_node(std::uint32_t e, int a, int b) {
   const int ku = ku_[e], kv = kv_[e];
   auto on_side = [&](int k, int m) {
     const auto& grid = sd.grid[static_cast<std::size_t>(k)];
-    return sd.nodes[static_cast<std::size_t>(k)][static_cast<std::size_t>(grid[static_cast<std::size_t>(m)])].node;
+    return sd
+        .nodes[static_cast<std::size_t>(k)]
+              [static_cast<std::size_t>(grid[static_cast<std::size_t>(m)])]
+        .node;
   };
   if (b == 0) return on_side(0, a);
   if (a == ku) return on_side(1, b);
@@ -286,8 +303,7 @@ void ElementGrids::cell_loop(std::uint32_t e, int a, int b, std::vector<LoopNode
   auto side = [&](int k, int m0, int m1) {
     const auto& list = sd.nodes[static_cast<std::size_t>(k)];
     const auto& grid = sd.grid[static_cast<std::size_t>(k)];
-    for (int i = grid[static_cast<std::size_t>(m0)]; i < grid[static_cast<std::size_t>(m1)];
-         ++i) {
+    for (int i = grid[static_cast<std::size_t>(m0)]; i < grid[static_cast<std::size_t>(m1)]; ++i) {
       const SideNode& s = list[static_cast<std::size_t>(i)];
       const auto uv = side_point(k, s.x);
       loop.push_back({s.node, uv[0], uv[1]});

@@ -28,6 +28,10 @@ namespace loftsman {
 /// length of every isoparametric curve, so cells of extent / k are at most that long.
 std::array<double, 2> polygon_lengths(const BezierPatch& q);
 
+/// The model size: the bounding-box diagonal of the patches' (Cartesian) control points, at
+/// least the smallest positive double.
+double model_size(const BezierMesh& mesh);
+
 class ElementGrids {
  public:
   /// A node on a side of an element, at position x in [0, 1] along the side (SideNeighbour's
@@ -51,9 +55,7 @@ class ElementGrids {
   int cells_u(std::uint32_t e) const { return ku_[e]; }
   int cells_v(std::uint32_t e) const { return kv_[e]; }
   std::size_t n_nodes() const { return nodes_.size(); }
-  const SurfaceLocation& location(int node) const {
-    return nodes_[static_cast<std::size_t>(node)];
-  }
+  const SurfaceLocation& location(int node) const { return nodes_[static_cast<std::size_t>(node)]; }
 
   /// Node (a, b) of element e's grid, 0 <= a <= cells_u, 0 <= b <= cells_v.
   int grid_node(std::uint32_t e, int a, int b);

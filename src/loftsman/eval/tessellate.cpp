@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/element_grids.h"
@@ -74,39 +75,29 @@ TriangleMesh tessellate(const BezierMesh& mesh, const TessellateOptions& opt) {
       kv[e] = need(second_difference_bound(q, false));
     }
   // Cells no longer than max_edge, and no more than max_aspect times longer than wide.
-  double max_edge = opt.max_edge;
-  if (max_edge == 0) {
-    Point3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (std::size_t e = 0; e < ne; ++e)
-      for (const HPoint& h : mesh.element(e).patch) {
-        const Point3 p = h.project();
-        for (std::size_t k = 0; k < 3; ++k) {
-          lo[k] = std::min(lo[k], p[k]);
-          hi[k] = std::max(hi[k], p[k]);
-        }
-      }
-    max_edge = distance(lo, hi) / 64;
-  }
+  const double max_edge = opt.max_edge == 0 ? model_size(mesh) / 64 : opt.max_edge;
+  std::vector<std::array<double, 2>> len(adaptive ? ne : 0);
+  for (std::size_t e = 0; e < len.size(); ++e) len[e] = polygon_lengths(mesh.element(e).patch);
   auto bound_cells = [&] {
     for (std::size_t e = 0; e < ne; ++e) {
-      const auto len = polygon_lengths(mesh.element(e).patch);
+      const auto [lu, lv] = len[e];
       auto more = [&](int& n, double want) {
         want = std::ceil(want);
         if (want > n) n = static_cast<int>(std::min<double>(want, opt.max_segments_per_span));
       };
       if (max_edge > 0) {
-        more(ku[e], len[0] / max_edge);
-        more(kv[e], len[1] / max_edge);
+        more(ku[e], lu / max_edge);
+        more(kv[e], lv / max_edge);
       }
       if (opt.max_aspect == 0) continue;
       // Not below max_edge / max_aspect: a sliver (an element between close knots of a CAD
       // NURBS) is thin whatever the count along it, and its nodes are its neighbours' too.
       const double shortest = max_edge > 0 ? max_edge / opt.max_aspect : 0;
-      const double cu = len[0] / ku[e], cv = len[1] / kv[e];
+      const double cu = lu / ku[e], cv = lv / kv[e];
       if (cu > opt.max_aspect * cv && cv > 0)
-        more(ku[e], len[0] / std::max(opt.max_aspect * cv, shortest));
+        more(ku[e], lu / std::max(opt.max_aspect * cv, shortest));
       if (cv > opt.max_aspect * cu && cu > 0)
-        more(kv[e], len[1] / std::max(opt.max_aspect * cu, shortest));
+        more(kv[e], lv / std::max(opt.max_aspect * cu, shortest));
     }
   };
   if (adaptive) bound_cells();
@@ -116,8 +107,9 @@ TriangleMesh tessellate(const BezierMesh& mesh, const TessellateOptions& opt) {
   // The estimate is a bound for polynomial patches only (weights bend the bound, and diagonals
   // see the twist): measure the chord error at the midpoints of every triangle edge a cell will
   // have, and refine the elements where it is exceeded, until it holds.
+  std::optional<ElementGrids> measured;  // the grid of the last round, if its counts held
   for (int iter = 0; adaptive && iter < 12; ++iter) {
-    ElementGrids grids(mesh, ku, kv, all);
+    ElementGrids& grids = measured.emplace(mesh, ku, kv, all);
     NodePoints at(ev, grids);
     std::vector<double> err_u(ne, 0.0), err_v(ne, 0.0);
     for (std::uint32_t e = 0; e < ne; ++e) {
@@ -163,10 +155,11 @@ TriangleMesh tessellate(const BezierMesh& mesh, const TessellateOptions& opt) {
       grow(kv[e], err_v[e]);
     }
     if (ok) break;
+    measured.reset();
     bound_cells();
   }
 
-  ElementGrids grids(mesh, ku, kv, all);
+  ElementGrids& grids = measured ? *measured : measured.emplace(mesh, ku, kv, all);
   TriangleMesh out;
   auto add_vertex = [&](const SurfaceLocation& l) {
     const auto id = static_cast<std::uint32_t>(out.positions.size());

@@ -23,25 +23,11 @@ double plane_value(const Plane& pl, const Point3& p) {
   return dot(pl.n, p.as_vec()) - pl.d;
 }
 
-// Bounding-box diagonal of the patches' (Cartesian) control points: the model size.
-double mesh_size(const BezierMesh& mesh) {
-  Point3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (std::size_t e = 0; e < mesh.n_elements(); ++e)
-    for (const HPoint& h : mesh.element(e).patch) {
-      const Point3 p = h.project();
-      for (std::size_t k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], p[k]);
-        hi[k] = std::max(hi[k], p[k]);
-      }
-    }
-  return std::max(distance(lo, hi), std::numeric_limits<double>::min());
-}
-
 class Sectioner {
  public:
   Sectioner(const BezierMesh& mesh, const Plane& plane, const SectionOptions& o)
       : mesh_(mesh), ev_(mesh), plane_(unit_plane(plane)), opt_(o) {
-    size_ = mesh_size(mesh);
+    size_ = model_size(mesh);
     tol_ = o.tolerance * size_;
     step_ = o.max_step > 0 ? o.max_step : size_ / 64;
   }
@@ -124,7 +110,8 @@ class Sectioner {
         const std::size_t nl = loop.size();
         cuts.clear();
         for (std::size_t i = 0; i < nl; ++i)
-          if (negative(loop[i]) != negative(loop[(i + 1) % nl])) cuts.push_back(static_cast<int>(i));
+          if (negative(loop[i]) != negative(loop[(i + 1) % nl]))
+            cuts.push_back(static_cast<int>(i));
         if (cuts.empty()) continue;
         auto root = [&](int i) {
           return edge_root(e, loop[static_cast<std::size_t>(i)],
