@@ -10,6 +10,7 @@
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/eval/surface_evaluator.h"
 #include "loftsman/knots/builders.h"
+#include "support/chart_cut.h"
 #include "support/meshes.h"
 #include "support/random_tmesh.h"
 
@@ -303,6 +304,35 @@ TEST(BezierMeshFrames, ElementsTileTheirFacesInFaceLocalRectangles) {
       if (p.face_in_domain[f]) {
         EXPECT_NEAR(covered[f], fr.size[f][0] * fr.size[f][1], 1e-12) << "face " << f;
       }
+  }
+}
+
+// Each face is cut in its own frame by the knot lines of the supports that reach it (found by
+// walking the faces); the result is the chart-grid cut it replaced, element for element, on the
+// shared meshes and on random T-meshes, also with every face's frame turned at random.
+TEST(BezierMeshFaces, PerFaceCutEqualsTheChartGridCut) {
+  const std::vector<std::pair<std::string, IndexLines>> shared{
+      {"L", testing::l_shaped_lines()},
+      {"partial line", testing::partial_line_mesh()},
+      {"zero-interval rows", testing::zero_interval_rows()},
+      {"coincident anchors", testing::coincident_anchor_lines()}};
+  for (const auto& [name, lines] : shared) {
+    const TSpline ts = testing::shaped(lines, 3);
+    testing::expect_elements_match_chart_cut(ts, name);
+    testing::expect_elements_match_chart_cut(testing::with_turned_frames(ts, 9), name + " turned");
+  }
+  // Random meshes of two kinds: a knot line crossing a face taller than one row of the chart's
+  // cells is rare (random 3 has one).
+  std::mt19937 rng(8);
+  for (int k = 0; k < 100; ++k) {
+    const auto ts = testing::random_tmesh(rng, {.removals = k < 40 ? 3 + k % 7 : 2 + k % 11,
+                                                .zero_intervals = k % 2 == 1,
+                                                .weights = k % 3 == 0});
+    ASSERT_TRUE(ts.has_value());
+    const std::string name = "random " + std::to_string(k);
+    testing::expect_elements_match_chart_cut(*ts, name);
+    testing::expect_elements_match_chart_cut(testing::with_turned_frames(*ts, 200u + k),
+                                             name + " turned");
   }
 }
 

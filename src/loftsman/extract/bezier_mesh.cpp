@@ -1,9 +1,12 @@
 #include "loftsman/extract/bezier_mesh.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <unordered_map>
 
 #include "loftsman/basis/bernstein.h"
@@ -15,21 +18,13 @@
 namespace loftsman {
 namespace {
 
-std::vector<double> unique_sorted(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
-  return v;
-}
-
 // De-duplicates 1-D Bernstein rows by the knot vector normalised to the span: the row depends only
 // on (k - a) / (b - a), which repeats across uniform regions.
 class RowTable {
  public:
   explicit RowTable(std::vector<std::array<double, 4>>& rows) : rows_(rows) {}
-  std::uint32_t get(const std::array<double, 5>& k, double a, double b) {
-    std::array<double, 5> n;
-    const double h = b - a;
-    for (int i = 0; i < 5; ++i) n[i] = (k[i] - a) / h;
+  // The row of the knots n, normalised to the span [0, 1].
+  std::uint32_t get(const std::array<double, 5>& n) {
     Key key;
     std::memcpy(key.bits.data(), n.data(), sizeof(n));
     auto [it, inserted] = index_.try_emplace(key, static_cast<std::uint32_t>(rows_.size()));
@@ -61,31 +56,121 @@ std::array<double, 16> kronecker(const std::array<double, 4>& rs, const std::arr
   return c;
 }
 
-// The element's face and its rectangle there: chart offsets from the face's corner 0 turned into
-// the face's frame, whose u axis runs in chart direction dir(halfedge(f)).
-ElementFrame element_frame(const TMesh& m, const Parameterization& par, FaceId f,
-                           const ParamBox& b) {
-  const int g0 = static_cast<int>(par.dir(m.halfedge(f)));
-  const Param c = par.param(m.corners(f)[0]);
-  auto local = [&](double s, double t) {
-    const double ds = s - c.s, dt = t - c.t;
-    switch (g0) {
-      case 0:
-        return FaceUV{ds, dt};
-      case 1:
-        return FaceUV{dt, -ds};
-      case 2:
-        return FaceUV{-ds, -dt};
-      default:
-        return FaceUV{-dt, ds};
-    }
-  };
-  const FaceUV a = local(b.s0, b.t0), z = local(b.s1, b.t1);
-  return {f,
-          {std::min(a.u, z.u), std::max(a.u, z.u), std::min(a.v, z.v), std::max(a.v, z.v)},
-          turn(0, -g0)};
+// The first of the sorted lines at or above x - tol.
+std::size_t first_line(std::span<const double> lines, double x, double tol) {
+  return static_cast<std::size_t>(std::lower_bound(lines.begin(), lines.end(), x - tol) -
+                                  lines.begin());
+}
+// x replaced by the line within tol of it, if there is one.
+double snap_to_line(std::span<const double> lines, double x, double tol) {
+  const std::size_t i = first_line(lines, x, tol);
+  return i < lines.size() && lines[i] <= x + tol ? lines[i] : x;
 }
 
+// A knot line a function puts inside a face: p = at (axis 0) or q = at (axis 1), from lo to hi
+// along it, in the face's patch axes.
+struct Segment {
+  std::uint32_t face, axis;
+  double at, lo, hi;
+};
+
+// One face cut into rectangles of cells (S&S 2010 "Bezier cache": the T-mesh lines and every
+// blending function's knot lines bound the elements): its lines along p and q (its sides and the
+// segments' values, each group of values closer than tol one line, as the lowest of them), and
+// its cells merged greedily, row by row, across every cell side no segment covers. An L-shaped
+// region has no knot line inside, so splitting it anywhere is fine.
+struct FaceCut {
+  std::vector<double> p, q;
+  std::vector<std::uint32_t> cells;  // local element of cell (i, j), i + (p.size() - 1) j
+  std::vector<FaceRect> rects;
+  std::vector<char> vmark, hmark;
+};
+void cut_face(const FaceRect& r, std::span<const Segment> segments, double tol, FaceCut& out) {
+  auto lines = [&](std::uint32_t axis, double lo, double hi, std::vector<double>& l) {
+    l.clear();
+    for (const Segment& g : segments)
+      if (g.axis == axis) l.push_back(g.at);
+    std::sort(l.begin(), l.end());
+    std::size_t n = 0;
+    double last = lo;
+    for (double x : l)
+      if (x - last > tol && hi - x > tol) l[n++] = last = x;
+    l.resize(n);
+    l.insert(l.begin(), lo);
+    l.push_back(hi);
+  };
+  lines(0, r.u0, r.u1, out.p);
+  lines(1, r.v0, r.v1, out.q);
+  const std::size_t np = out.p.size(), nq = out.q.size(), ci = np - 1, cj = nq - 1;
+  // vmark[i + np j] covers line p_i across cell row j; hmark[i + ci j] line q_j across column i.
+  out.vmark.assign(np * cj, 0);
+  out.hmark.assign(ci * nq, 0);
+  for (const Segment& g : segments) {
+    if (g.axis == 0) {
+      const std::size_t i = first_line(out.p, g.at, tol);
+      for (std::size_t j = first_line(out.q, g.lo, tol); j < cj && out.q[j + 1] <= g.hi + tol; ++j)
+        out.vmark[i + np * j] = 1;
+    } else {
+      const std::size_t j = first_line(out.q, g.at, tol);
+      for (std::size_t i = first_line(out.p, g.lo, tol); i < ci && out.p[i + 1] <= g.hi + tol; ++i)
+        out.hmark[i + ci * j] = 1;
+    }
+  }
+  out.cells.assign(ci * cj, UINT32_MAX);
+  out.rects.clear();
+  auto cell = [&](std::size_t i, std::size_t j) { return i + ci * j; };
+  for (std::size_t j = 0; j < cj; ++j)
+    for (std::size_t i = 0; i < ci; ++i) {
+      if (out.cells[cell(i, j)] != UINT32_MAX) continue;
+      std::size_t i1 = i + 1;
+      while (i1 < ci && !out.vmark[i1 + np * j] && out.cells[cell(i1, j)] == UINT32_MAX) ++i1;
+      std::size_t j1 = j + 1;
+      for (; j1 < cj; ++j1) {
+        bool ok = true;
+        for (std::size_t x = i; x < i1 && ok; ++x)
+          ok = out.cells[cell(x, j1)] == UINT32_MAX && !out.hmark[x + ci * j1] &&
+               (x == i || !out.vmark[x + np * j1]);
+        if (!ok) break;
+      }
+      const auto id = static_cast<std::uint32_t>(out.rects.size());
+      for (std::size_t y = j; y < j1; ++y)
+        for (std::size_t x = i; x < i1; ++x) out.cells[cell(x, y)] = id;
+      out.rects.push_back({out.p[i], out.p[i1], out.q[j], out.q[j1]});
+    }
+}
+
+// A function's 1-D rows on the elements of its support, looked up by its knots and the element's
+// span in a short list before the hash table: one function meets few distinct spans.
+class RowCache {
+ public:
+  explicit RowCache(RowTable& table) : table_(table) {}
+  void clear() { rows_.clear(); }
+  std::uint32_t get(const std::array<double, 5>& k, double a, double b) {
+    for (const Entry& e : rows_)
+      if (e.a == a && e.b == b && e.k == k) return e.row;
+    std::array<double, 5> n;
+    const double h = b - a;
+    for (int i = 0; i < 5; ++i) n[i] = (k[i] - a) / h;
+    const std::uint32_t row = table_.get(n);
+    rows_.push_back({k, a, b, row});
+    return row;
+  }
+
+ private:
+  struct Entry {
+    std::array<double, 5> k;
+    double a, b;
+    std::uint32_t row;
+  };
+  RowTable& table_;
+  std::vector<Entry> rows_;
+};
+
+// True if the function is zero everywhere: all five knots equal in a direction (rows at zero knot
+// distance meeting).
+bool is_zero_function(const AnchorKnots& a) {
+  return a.s[0] + a.s[1] + a.s[2] + a.s[3] == 0 || a.t[0] + a.t[1] + a.t[2] + a.t[3] == 0;
+}
 }  // namespace
 
 SpanLocator::SpanLocator(const std::vector<double>& lines) : lines_(lines) {
@@ -118,225 +203,473 @@ BezierMesh::BezierMesh(const TSpline& edited, const BezierMesh& previous, const 
 void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpline* before) {
   require_evaluable(ts);
   const TMesh& m = ts.mesh();
-  const Parameterization& par = ts.parameterization();
-  const BigVector<LocalKnots>& knots = ts.local_knots();
+  const FaceFrames& frames = ts.face_frames();
+  const BigVector<AnchorKnots>& anchors = ts.anchor_knots();
+  const ParameterizationResult& chart = ts.parameterization_result();
+  has_chart_ = chart.ok;
+  // With a chart its cells index the faces each support covers and the elements on them; without
+  // one (or for tests, ExtractOptions::walk_faces) the faces are found by walking the T-mesh.
+  const bool walk = !has_chart_ || options_.walk_faces;
   n_vertices_ = m.n_vertices();
-
-  std::vector<double> ss, tt;
-  for (const Param& p : par.vertex_param) {
-    ss.push_back(p.s);
-    tt.push_back(p.t);
-  }
-  s_lines_ = unique_sorted(std::move(ss));
-  t_lines_ = unique_sorted(std::move(tt));
-  const int ns = static_cast<int>(s_lines_.size()), nt = static_cast<int>(t_lines_.size());
-  if (ns < 2 || nt < 2)
-    throw InvalidModel("the surface has no face of positive area in parameter space");
-  const int ci = ns - 1, cj = nt - 1;  // cells
-  s_locate_ = SpanLocator(s_lines_);
-  t_locate_ = SpanLocator(t_lines_);
-  auto cell = [&](int i, int j) {
-    return static_cast<std::size_t>(i) + static_cast<std::size_t>(ci) * j;
+  tolerance_ = frames.tolerance;
+  const double tol = tolerance_;
+  const std::size_t nf = m.n_faces();
+  for (std::size_t v = 0; v < anchors.size(); ++v)
+    if (!m.is_isolated(VertexId(v)) && !anchors[v].is_defined())
+      throw InvalidModel("vertex " + std::to_string(v) +
+                         " has no knot vectors: a ray meets star point " +
+                         std::to_string(anchors[v].star.idx()));
+  auto is_function = [&](std::size_t v) {
+    return !m.is_isolated(VertexId(v)) && !is_zero_function(anchors[v]);
   };
+  const BigVector<LocalKnots>* chart_knots = has_chart_ ? &ts.local_knots() : nullptr;
 
-  // Cells inside faces of positive area, and the face of each.
-  std::vector<char> inside(static_cast<std::size_t>(ci) * cj, 0);
-  std::vector<std::uint32_t> cell_face(static_cast<std::size_t>(ci) * cj, 0);
-  bounds_ = par.domain;
-  for (std::size_t f = 0; f < par.face_box.size(); ++f) {
-    const ParamBox& b = par.face_box[f];
-    if (!par.face_in_domain[f]) continue;
-    const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
-    const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
-    for (int j = j0; j < j1; ++j)
-      for (int i = i0; i < i1; ++i) {
-        inside[cell(i, j)] = 1;
-        cell_face[cell(i, j)] = static_cast<std::uint32_t>(f);
-      }
-  }
-  if (bounds_.s0 > bounds_.s1)
-    throw InvalidModel("the surface has no face of positive area in parameter space");
-
-  // Knot lines: vmark[i + ns * j] covers line s_i across cell row j; hmark[i + ci * j] covers line
-  // t_j across cell column i.
-  std::vector<char> vmark(static_cast<std::size_t>(ns) * cj, 0),
-      hmark(static_cast<std::size_t>(ci) * nt, 0);
-  auto mark_v = [&](int i, double t0, double t1) {
-    for (int j = t_locate_.first_at_or_above(t0); j < cj && t_lines_[j] < t1; ++j)
-      vmark[i + static_cast<std::size_t>(ns) * j] = 1;
-  };
-  auto mark_h = [&](int j, double s0, double s1) {
-    for (int i = s_locate_.first_at_or_above(s0); i < ci && s_lines_[i] < s1; ++i)
-      hmark[i + static_cast<std::size_t>(ci) * j] = 1;
-  };
-  for (std::size_t e = 0; e < m.n_edges(); ++e) {
-    HalfedgeId h = TMesh::halfedge(EdgeId(e), 0);
-    const Param a = par.param(m.from_vertex(h)), b = par.param(m.to_vertex(h));
-    if (is_s_dir(par.dir(h)))
-      mark_h(t_locate_.index(a.t), std::min(a.s, b.s), std::max(a.s, b.s));
-    else
-      mark_v(s_locate_.index(a.s), std::min(a.t, b.t), std::max(a.t, b.t));
-  }
-  for (std::size_t v = 0; v < knots.size(); ++v) {
-    if (m.is_isolated(VertexId(v))) continue;
-    const LocalKnots& k = knots[v];
-    for (int a = 0; a < 5; ++a)
-      if ((a == 0 || k.s[a] != k.s[a - 1]))
-        if (int i = s_locate_.index(k.s[a]); i >= 0) mark_v(i, k.t[0], k.t[4]);
-    for (int a = 0; a < 5; ++a)
-      if ((a == 0 || k.t[a] != k.t[a - 1]))
-        if (int j = t_locate_.index(k.t[a]); j >= 0) mark_h(j, k.s[0], k.s[4]);
-  }
-
-  // Merge cells into rectangles across unmarked sides (greedy, row by row). An L-shaped region has
-  // no knot line inside, so splitting it anywhere is fine.
-  cell_element_.assign(static_cast<std::size_t>(ci) * cj, -1);
-  boxes_.clear();
-  for (int j = 0; j < cj; ++j)
-    for (int i = 0; i < ci; ++i) {
-      if (!inside[cell(i, j)] || cell_element_[cell(i, j)] >= 0) continue;
-      int i1 = i + 1;
-      while (i1 < ci && !vmark[i1 + static_cast<std::size_t>(ns) * j] && inside[cell(i1, j)] &&
-             cell_element_[cell(i1, j)] < 0)
-        ++i1;
-      int j1 = j + 1;
-      for (; j1 < cj; ++j1) {
-        bool ok = true;
-        for (int x = i; x < i1 && ok; ++x)
-          ok = inside[cell(x, j1)] && cell_element_[cell(x, j1)] < 0 &&
-               !hmark[x + static_cast<std::size_t>(ci) * j1] &&
-               (x == i || !vmark[x + static_cast<std::size_t>(ns) * j1]);
-        if (!ok) break;
-      }
-      const auto id = static_cast<std::int32_t>(boxes_.size());
-      for (int y = j; y < j1; ++y)
-        for (int x = i; x < i1; ++x) cell_element_[cell(x, y)] = id;
-      boxes_.push_back({s_lines_[i], s_lines_[i1], t_lines_[j], t_lines_[j1]});
+  // Faces of the domain: positive area and no side on a floating boundary (a boundary edge with
+  // nonzero phantom intervals: fewer than a full set of functions overlap there, as outside
+  // [u_3, u_n] of an unclamped NURBS). Each face's patch axes: its frame turned so that u runs
+  // along the chart's +s and shifted to its corner's chart (s, t) where there is a chart, else
+  // its frame itself.
+  const KnotData& kd = ts.knots();
+  std::vector<char> in_domain(nf, 0);
+  face_u_dir_.assign(nf, 0);
+  face_origin_.assign(nf, FaceUV{});
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto& size = frames.size[f];
+    bool in = size[0] > 0 && size[1] > 0;
+    m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
+      const EdgeId e = TMesh::edge(h);
+      if (m.is_boundary(TMesh::opposite(h)) && (kd.phantom(e)[0] != 0 || kd.phantom(e)[1] != 0))
+        in = false;
+    });
+    in_domain[f] = in ? 1 : 0;
+    if (has_chart_) {
+      const Parameterization& par = chart.param;
+      face_u_dir_[f] =
+          static_cast<std::int8_t>(turn(0, -static_cast<int>(par.dir(m.halfedge(FaceId(f))))));
+      const Param c = par.param(m.corners(FaceId(f))[0]);
+      face_origin_[f] = {c.s, c.t};
     }
-  // Each element's frame, from the face of its lower-left cell.
-  frames_.resize(boxes_.size());
-  parallel_for(boxes_.size(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t e = begin; e < end; ++e) {
-      const ParamBox& b = boxes_[e];
-      const std::size_t c = cell(s_locate_.index(b.s0), t_locate_.index(b.t0));
-      frames_[e] = element_frame(m, par, FaceId(cell_face[c]), b);
+  }
+  // A face's rectangle in its patch axes: the chart's box of it where the chart's cells index the
+  // faces, else its frame's extents carried over.
+  auto face_rect = [&](std::size_t f) {
+    if (!walk) {
+      const ParamBox& b = chart.param.face_box[f];
+      return FaceRect{b.s0, b.s1, b.t0, b.t1};
+    }
+    return to_patch(FaceId(f)).apply(FaceRect{0, frames.size[f][0], 0, frames.size[f][1]});
+  };
+  // The faces of the domain across each face's sides, with the map from their frames into its
+  // own. Rows of faces of zero width across the side (zero knot intervals) are crossed: the
+  // elements beyond them are the neighbours.
+  // (Two passes, counting then filling in place: the table is big, a growing copy costs more.)
+  auto faces_across = [&](std::size_t f, std::vector<Across>& out) {
+    out.clear();
+    if (!in_domain[f]) return;
+    // Through halfedge h (of a face whose frame maps into f's by to_f) into the face beyond.
+    auto cross = [&](auto&& self, HalfedgeId h, const FrameMap& to_f, std::int8_t side,
+                     int depth) -> void {
+      const HalfedgeId o = TMesh::opposite(h);
+      const FaceId g = m.face(o);
+      if (!g.is_valid() || depth > 64) return;
+      const FrameMap g_to_f = frame_across(m, frames, o).then(to_f);
+      if (in_domain[g.idx()]) {
+        for (const Across& a : out)
+          if (a.face == g.idx() && a.side == side) return;  // one map a face
+        out.push_back({static_cast<std::uint32_t>(g.idx()), side,
+                       static_cast<std::int8_t>(g_to_f.turns), g_to_f.offset});
+        return;
+      }
+      const int entry = m.side_of(o);
+      if (frames.size[g.idx()][(entry + 1) % 2] != 0) return;  // not a zero-width row
+      m.for_each_face_halfedge(g, [&](HalfedgeId x) {
+        if (m.side_of(x) == (entry + 2) % 4) self(self, x, g_to_f, side, depth + 1);
+      });
+    };
+    m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
+      cross(cross, h, FrameMap{}, static_cast<std::int8_t>(m.side_of(h)), 0);
+    });
+  };
+  across_begin_.assign(nf + 1, 0);
+  parallel_for(nf, [&](std::size_t begin, std::size_t end) {
+    std::vector<Across> out;
+    for (std::size_t f = begin; f < end; ++f) {
+      faces_across(f, out);
+      across_begin_[f + 1] = static_cast<std::uint32_t>(out.size());
     }
   });
-  patches_.resize(boxes_.size());  // left unwritten: update_all fills them in parallel
-  polynomial_.resize(boxes_.size());
+  for (std::size_t f = 0; f < nf; ++f) across_begin_[f + 1] += across_begin_[f];
+  across_.resize(across_begin_[nf]);
+  parallel_for(nf, [&](std::size_t begin, std::size_t end) {
+    std::vector<Across> out;
+    for (std::size_t f = begin; f < end; ++f) {
+      faces_across(f, out);
+      std::copy(out.begin(), out.end(), across_.begin() + across_begin_[f]);
+    }
+  });
+
+  // The chart's grid of cells (every vertex's s and t) and the face of each cell of the domain.
+  boxes_.clear();
+  cell_element_.clear();
+  s_lines_.clear();
+  t_lines_.clear();
+  bounds_ = kNoBox;
+  std::vector<std::uint32_t> cell_face;
+  if (has_chart_) {
+    const Parameterization& par = chart.param;
+    s_lines_ = par.s_lines;
+    t_lines_ = par.t_lines;
+    s_locate_ = SpanLocator(s_lines_);
+    t_locate_ = SpanLocator(t_lines_);
+    bounds_ = par.domain;
+  }
+  const std::size_t ci = has_chart_ ? s_lines_.size() - 1 : 0;
+  const std::size_t cj = has_chart_ ? t_lines_.size() - 1 : 0;
+  auto chart_cells = [&](const LocalKnots& k, auto&& visit) {
+    const auto i0 = static_cast<std::size_t>(s_locate_.first_at_or_above(k.s[0]));
+    const auto j0 = static_cast<std::size_t>(t_locate_.first_at_or_above(k.t[0]));
+    for (std::size_t j = j0; j < cj && t_lines_[j] < k.t[4]; ++j)
+      for (std::size_t i = i0; i < ci && s_lines_[i] < k.s[4]; ++i) visit(i + ci * j);
+  };
+  if (!walk) {
+    const Parameterization& par = chart.param;
+    cell_face.assign(ci * cj, UINT32_MAX);
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (!in_domain[f]) continue;
+      const ParamBox& b = par.face_box[f];
+      for (int j = t_locate_.index(b.t0); j < t_locate_.index(b.t1); ++j)
+        for (int i = s_locate_.index(b.s0); i < s_locate_.index(b.s1); ++i)
+          cell_face[static_cast<std::size_t>(i) + ci * static_cast<std::size_t>(j)] =
+              static_cast<std::uint32_t>(f);
+    }
+  }
+
+  // visit(face, knots) for every face of the domain that function v's support overlaps, with its
+  // knots in the face's patch axes: from the walk's frame maps (support_walk.h), or, through the
+  // chart's cells, the chart knots themselves (there the patch axes are the chart's).
+  // The loops over supports run in parallel over blocks of vertices, each with its own scratch.
+  struct Scratch {
+    std::optional<SupportWalker> walker;
+    std::vector<std::uint32_t> face_stamp, stamp;  // the vertex that last met a face, an element
+  };
+  auto in_blocks = [&](auto&& block) {
+    parallel_for(
+        anchors.size(),
+        [&](std::size_t begin, std::size_t end) {
+          Scratch sc;
+          if (walk) sc.walker.emplace(m, frames);
+          block(sc, begin, end);
+        },
+        2048);
+  };
+  auto for_each_face = [&](Scratch& sc, std::size_t v, auto&& visit) {
+    if (walk) {
+      const AnchorKnots& a = anchors[v];
+      sc.walker->for_each_face(a, [&](FaceId g, const FrameMap& to_g) {
+        if (in_domain[g.idx()]) visit(g, map_knots(a, to_g.then(to_patch(g))));
+      });
+      return;
+    }
+    if (sc.face_stamp.empty()) sc.face_stamp.assign(nf, UINT32_MAX);
+    const LocalKnots& k = (*chart_knots)[v];
+    const FrameKnots fk{k.s, k.t};
+    chart_cells(k, [&](std::size_t c) {
+      const std::uint32_t g = cell_face[c];
+      if (g == UINT32_MAX || sc.face_stamp[g] == v) return;
+      sc.face_stamp[g] = static_cast<std::uint32_t>(v);
+      visit(FaceId(g), fk);
+    });
+  };
+
+  // Every function's knot lines inside the faces its support covers, gathered per face (the cut
+  // does not depend on their order). Through the chart's cells: a knot line crosses a face where
+  // the cells on both sides of it (or, off the chart's lines, the cell it runs through) are the
+  // face's, row by row of the support.
+  auto chart_segments = [&](const LocalKnots& k, std::vector<Segment>& out) {
+    auto lines = [&](const std::array<double, 5>& along, const std::array<double, 5>& across,
+                     const SpanLocator& at, const SpanLocator& rows_at,
+                     const std::vector<double>& lines, const std::vector<double>& rows,
+                     std::uint32_t axis) {
+      const std::size_t n = lines.size() - 1, n_rows = rows.size() - 1;
+      auto face = [&](std::size_t i, std::size_t j) {
+        return axis == 0 ? cell_face[i + ci * j] : cell_face[j + ci * i];
+      };
+      for (int a = 0; a < 5; ++a) {
+        if (a > 0 && along[a] == along[a - 1]) continue;
+        const double x = along[a];
+        const int i = at.index(x);
+        const int c = i >= 0 ? i : at.span(x);
+        if (i >= 0 ? (i == 0 || static_cast<std::size_t>(i) >= n)
+                   : (x <= lines[static_cast<std::size_t>(c)] ||
+                      x >= lines[static_cast<std::size_t>(c) + 1]))
+          continue;
+        const std::size_t first = out.size();  // rows of one face join into one segment
+        for (auto j = static_cast<std::size_t>(rows_at.first_at_or_above(across[0]));
+             j < n_rows && rows[j] < across[4]; ++j) {
+          const std::uint32_t g = face(static_cast<std::size_t>(c), j);
+          if (g == UINT32_MAX || (i >= 0 && face(static_cast<std::size_t>(i) - 1, j) != g))
+            continue;
+          const double lo = std::max(rows[j], across[0]), hi = std::min(rows[j + 1], across[4]);
+          if (out.size() > first && out.back().face == g && out.back().hi == lo)
+            out.back().hi = hi;
+          else
+            out.push_back({g, axis, x, lo, hi});
+        }
+      }
+    };
+    lines(k.s, k.t, s_locate_, t_locate_, s_lines_, t_lines_, 0);
+    lines(k.t, k.s, t_locate_, s_locate_, t_lines_, s_lines_, 1);
+  };
+  std::vector<std::vector<Segment>> parts;
+  {
+    std::mutex lock;
+    std::vector<std::pair<std::size_t, std::vector<Segment>>> blocks;
+    in_blocks([&](Scratch& sc, std::size_t begin, std::size_t end) {
+      std::vector<Segment> out;
+      for (std::size_t v = begin; v < end; ++v) {
+        if (!is_function(v)) continue;
+        if (!walk) {
+          chart_segments((*chart_knots)[v], out);
+          continue;
+        }
+        for_each_face(sc, v, [&](FaceId g, const FrameKnots& k) {
+          const FaceRect r = face_rect(g.idx());
+          const auto f = static_cast<std::uint32_t>(g.idx());
+          for (int i = 0; i < 5; ++i) {
+            if ((i == 0 || k.u[i] != k.u[i - 1]) && k.u[i] > r.u0 + tol && k.u[i] < r.u1 - tol)
+              out.push_back({f, 0, k.u[i], std::max(k.v[0], r.v0), std::min(k.v[4], r.v1)});
+            if ((i == 0 || k.v[i] != k.v[i - 1]) && k.v[i] > r.v0 + tol && k.v[i] < r.v1 - tol)
+              out.push_back({f, 1, k.v[i], std::max(k.u[0], r.u0), std::min(k.u[4], r.u1)});
+          }
+        });
+      }
+      std::lock_guard guard(lock);
+      blocks.emplace_back(begin, std::move(out));
+    });
+    std::sort(blocks.begin(), blocks.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (auto& b : blocks) parts.push_back(std::move(b.second));
+  }
+  std::vector<std::uint32_t> seg_begin(nf + 1, 0);
+  for (const auto& part : parts)
+    for (const Segment& g : part) ++seg_begin[g.face + 1];
+  for (std::size_t f = 0; f < nf; ++f) seg_begin[f + 1] += seg_begin[f];
+  std::vector<Segment> segments(seg_begin.back());
+  {
+    std::vector<std::uint32_t> fill(seg_begin.begin(), seg_begin.end() - 1);
+    for (const auto& part : parts)
+      for (const Segment& g : part) segments[fill[g.face]++] = g;
+    parts = {};
+  }
+
+  // Each face of the domain cut into its elements, in its patch axes; elements are numbered face
+  // by face.
+  face_lines_begin_.assign(2 * nf + 1, 0);
+  face_cells_begin_.assign(nf + 1, 0);
+  face_lines_.clear();
+  face_cells_.clear();
+  face_lines_.reserve(4 * nf);
+  face_cells_.reserve(nf);
+  rects_.clear();
+  frames_.clear();
+  rects_.reserve(nf);
+  frames_.reserve(nf);
+  FaceCut cut;
+  for (std::size_t f = 0; f < nf; ++f) {
+    face_lines_begin_[2 * f] = static_cast<std::uint32_t>(face_lines_.size());
+    if (in_domain[f]) {
+      cut_face(
+          face_rect(f),
+          std::span<const Segment>(segments.data() + seg_begin[f], seg_begin[f + 1] - seg_begin[f]),
+          tol, cut);
+      face_lines_.insert(face_lines_.end(), cut.p.begin(), cut.p.end());
+      face_lines_begin_[2 * f + 1] = static_cast<std::uint32_t>(face_lines_.size());
+      face_lines_.insert(face_lines_.end(), cut.q.begin(), cut.q.end());
+      const auto base = static_cast<std::uint32_t>(rects_.size());
+      for (std::uint32_t c : cut.cells) face_cells_.push_back(base + c);
+      const FrameMap back = to_patch(FaceId(f)).inverse();
+      for (const FaceRect& r : cut.rects) {
+        rects_.push_back(r);
+        frames_.push_back({FaceId(f), back.apply(r), face_u_dir_[f]});
+      }
+    } else {
+      face_lines_begin_[2 * f + 1] = face_lines_begin_[2 * f];
+    }
+    face_cells_begin_[f + 1] = static_cast<std::uint32_t>(face_cells_.size());
+  }
+  face_lines_begin_[2 * nf] = static_cast<std::uint32_t>(face_lines_.size());
+  segments = {};
+  const std::size_t ne = rects_.size();
+  if (ne == 0) throw InvalidModel("the surface has no face of positive area in parameter space");
+
+  // The chart layer: each element's box in (s, t) (its rectangle itself where the chart's cells
+  // index the faces; after a walk, snapped onto the chart's knot lines) and the element of each
+  // chart cell.
+  if (has_chart_) {
+    const Parameterization& par = chart.param;
+    boxes_.resize(ne);
+    cell_element_.assign(ci * cj, -1);
+    std::atomic<bool> off_lines = false;
+    parallel_for(ne, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t e = begin; e < end; ++e) {
+        const FaceRect& r = rects_[e];
+        ParamBox& b = boxes_[e];
+        b = walk ? ParamBox{par.snap(r.u0, Dir::kPlusS), par.snap(r.u1, Dir::kPlusS),
+                            par.snap(r.v0, Dir::kPlusT), par.snap(r.v1, Dir::kPlusT)}
+                 : ParamBox{r.u0, r.u1, r.v0, r.v1};
+        const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
+        const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
+        if (i0 < 0 || i1 < 0 || j0 < 0 || j1 < 0) {
+          off_lines = true;
+          continue;
+        }
+        for (int j = j0; j < j1; ++j)
+          for (int i = i0; i < i1; ++i)
+            cell_element_[static_cast<std::size_t>(i) + ci * static_cast<std::size_t>(j)] =
+                static_cast<std::int32_t>(e);
+      }
+    });
+    if (off_lines)
+      throw InvalidModel("internal: an element does not end on the chart's knot lines");
+  }
+  patches_.resize(ne);  // left unwritten: compute_patch fills them in parallel
+  polynomial_.resize(ne);
+
+  // visit(element, knots) for the elements of function v's support, with its knots in their
+  // face's patch axes: from the chart's cells, or per face of the walk (knots within the
+  // tolerance of a face line snapped onto it, so spans compare exactly).
+  auto for_each_element = [&](Scratch& sc, std::size_t v, auto&& visit) {
+    if (sc.stamp.empty()) sc.stamp.assign(ne, UINT32_MAX);
+    std::vector<std::uint32_t>& stamp = sc.stamp;
+    if (!walk) {
+      const LocalKnots& k = (*chart_knots)[v];
+      const FrameKnots fk{k.s, k.t};
+      chart_cells(k, [&](std::size_t c) {
+        const std::int32_t e = cell_element_[c];
+        if (e < 0 || stamp[static_cast<std::size_t>(e)] == v) return;
+        stamp[static_cast<std::size_t>(e)] = static_cast<std::uint32_t>(v);
+        visit(static_cast<std::uint32_t>(e), fk);
+      });
+      return;
+    }
+    sc.walker->for_each_face(anchors[v], [&](FaceId g, const FrameMap& to_g) {
+      if (!in_domain[g.idx()]) return;
+      FrameKnots k = map_knots(anchors[v], to_g.then(to_patch(g)));
+      const FaceGrid G = grid(g);
+      for (double& x : k.u) x = snap_to_line(G.p, x, tol);
+      for (double& x : k.v) x = snap_to_line(G.q, x, tol);
+      const std::size_t i0 = first_line(G.p, k.u[0], tol), j0 = first_line(G.q, k.v[0], tol);
+      for (std::size_t j = j0; j + 1 < G.q.size() && G.q[j + 1] <= k.v[4] + tol; ++j)
+        for (std::size_t i = i0; i + 1 < G.p.size() && G.p[i + 1] <= k.u[4] + tol; ++i) {
+          const std::uint32_t e = G.at(i, j);
+          if (stamp[e] == v) continue;
+          stamp[e] = static_cast<std::uint32_t>(v);
+          visit(e, k);
+        }
+    });
+  };
+  auto scratch = [&] {
+    Scratch sc;
+    if (walk) sc.walker.emplace(m, frames);
+    return sc;
+  };
 
   // After an edit: an element can keep its operator and patch when the previous mesh has the same
-  // rectangle and no function that the edit changed (knots, control point, weight, added or
-  // removed) is nonzero on it, before or after. Vertex ids are stable across edits.
-  std::vector<std::int32_t> reuse(boxes_.size(), -1);  // previous element, or -1: rebuild
-  if (previous) {
+  // box and no function that the edit changed (knots, control point, weight, added or removed) is
+  // nonzero on it, before or after. Vertex ids are stable across edits. (Matched through the
+  // charts; without one on either side, everything is rebuilt.)
+  std::vector<std::int32_t> reuse(ne, -1);  // previous element, or -1: rebuild
+  rows_.clear();
+  dense_.clear();
+  if (previous && has_chart_ && previous->has_chart_) {
     const BigVector<LocalKnots>& old_knots = before->local_knots();
     const std::size_t n_old = old_knots.size();
-    std::vector<char> dirty_cell(static_cast<std::size_t>(ci) * cj, 0);
-    auto mark_support = [&](const LocalKnots& k) {
-      const int i0 = s_locate_.first_at_or_above(k.s[0]), j0 = t_locate_.first_at_or_above(k.t[0]);
-      for (int j = std::max(0, j0 - 1); j < cj && t_lines_[j] < k.t[4]; ++j)
-        for (int i = std::max(0, i0 - 1); i < ci && s_lines_[i] < k.s[4]; ++i)
-          if (s_lines_[i + 1] > k.s[0] && t_lines_[j + 1] > k.t[0]) dirty_cell[cell(i, j)] = 1;
-    };
-    for (std::size_t v = 0; v < std::max(n_old, knots.size()); ++v) {
-      const bool in_new = v < knots.size() && !m.is_isolated(VertexId(v));
+    std::vector<char> dirty(ne, 0), dirty_old(previous->n_elements(), 0);
+    Scratch sc = scratch();
+    for (std::size_t v = 0; v < std::max(n_old, anchors.size()); ++v) {
+      const bool in_new = v < anchors.size() && is_function(v);
       const bool in_old = v < n_old && !before->mesh().is_isolated(VertexId(v));
-      const bool same = in_new && in_old && knots[v] == old_knots[v] &&
+      // (In the chart: face ids, and so the anchors' frames, may change in an edit.)
+      const bool same = in_new && in_old && (*chart_knots)[v] == old_knots[v] &&
                         ts.point(VertexId(v)) == before->point(VertexId(v)) &&
                         ts.weight(VertexId(v)) == before->weight(VertexId(v));
       if (same || (!in_new && !in_old)) continue;
-      if (in_new) mark_support(knots[v]);
-      if (in_old) mark_support(old_knots[v]);
+      if (in_new)
+        for_each_element(sc, v, [&](std::uint32_t e, const FrameKnots&) { dirty[e] = 1; });
+      if (in_old && v < previous->n_vertices_)
+        for (std::uint32_t o : previous->support(VertexId(v))) dirty_old[o] = 1;
     }
-    for (int j = 0; j < cj; ++j)
-      for (int i = 0; i < ci; ++i) {
-        const std::int32_t e = cell_element_[cell(i, j)];
-        if (e < 0) continue;
-        if (dirty_cell[cell(i, j)]) {
-          reuse[e] = -2;  // touched: rebuild, whatever other cells say
-          continue;
-        }
-        if (reuse[e] != -1) continue;
-        const ParamBox& b = boxes_[e];
-        const std::int64_t old = previous->find({0.5 * (b.s0 + b.s1), 0.5 * (b.t0 + b.t1)});
-        reuse[e] =
-            (old >= 0 && previous->boxes_[old].s0 == b.s0 && previous->boxes_[old].s1 == b.s1 &&
-             previous->boxes_[old].t0 == b.t0 && previous->boxes_[old].t1 == b.t1)
-                ? static_cast<std::int32_t>(old)
-                : -2;
+    for (std::size_t e = 0; e < ne; ++e) {
+      if (dirty[e]) {
+        reuse[e] = -2;
+        continue;
       }
+      const ParamBox& b = boxes_[e];
+      const std::int64_t old = previous->find({0.5 * (b.s0 + b.s1), 0.5 * (b.t0 + b.t1)});
+      const bool match = old >= 0 && !dirty_old[static_cast<std::size_t>(old)] &&
+                         previous->boxes_[static_cast<std::size_t>(old)] == b;
+      reuse[e] = match ? static_cast<std::int32_t>(old) : -2;
+    }
     rows_ = previous->rows_;  // reused terms keep their row indices (dense rows are copied below)
   }
 
-  // Terms: each function on each element of its support, as a pair of 1-D rows. Two passes over
-  // the supports, counting then filling, store them straight in element order (CSR) and in
-  // vertex order for the supports, with no intermediate list.
-  std::vector<std::uint32_t> stamp(boxes_.size(), UINT32_MAX);
-  auto for_each_element = [&](std::size_t v, auto&& visit) {
-    const LocalKnots& k = knots[v];
-    const int i0 = s_locate_.first_at_or_above(k.s[0]), j0 = t_locate_.first_at_or_above(k.t[0]);
-    for (int j = j0; j < cj && t_lines_[j] < k.t[4]; ++j)
-      for (int i = i0; i < ci && s_lines_[i] < k.s[4]; ++i) {
-        const std::int32_t e = cell_element_[cell(i, j)];
-        if (e < 0 || stamp[e] == v) continue;
-        stamp[e] = static_cast<std::uint32_t>(v);
-        visit(static_cast<std::uint32_t>(e));
-      }
-  };
-  term_begin_.assign(boxes_.size() + 1, 0);
+  // Terms: each function on each element of its support, as a pair of 1-D rows, stored in
+  // element order (CSR) and, for the supports, in vertex order. The supports are counted and
+  // listed in parallel; the terms are then dealt out to their elements in vertex order.
   support_begin_.assign(n_vertices_ + 1, 0);
-  for (std::size_t v = 0; v < knots.size(); ++v) {
-    if (m.is_isolated(VertexId(v))) continue;
-    for_each_element(v, [&](std::uint32_t e) {
-      ++term_begin_[e + 1];
-      ++support_begin_[v + 1];
-    });
-  }
-  for (std::size_t e = 0; e < boxes_.size(); ++e) term_begin_[e + 1] += term_begin_[e];
+  in_blocks([&](Scratch& sc, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v)
+      if (is_function(v))
+        for_each_element(sc, v, [&](std::uint32_t, const FrameKnots&) { ++support_begin_[v + 1]; });
+  });
   for (std::size_t v = 0; v < n_vertices_; ++v) support_begin_[v + 1] += support_begin_[v];
+  support_.resize(support_begin_.back());
+  in_blocks([&](Scratch& sc, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      if (!is_function(v)) continue;
+      std::uint32_t at = support_begin_[v];
+      for_each_element(sc, v, [&](std::uint32_t e, const FrameKnots&) { support_[at++] = e; });
+    }
+  });
+  term_begin_.assign(ne + 1, 0);
+  for (std::uint32_t e : support_) ++term_begin_[e + 1];
+  for (std::size_t e = 0; e < ne; ++e) term_begin_[e + 1] += term_begin_[e];
   term_vertex_.resize(term_begin_.back());
   term_rows_.resize(term_begin_.back());
-  support_.resize(support_begin_.back());
   std::vector<std::uint32_t> fill(term_begin_.begin(), term_begin_.end() - 1);
-  std::fill(stamp.begin(), stamp.end(), UINT32_MAX);
   RowTable table(rows_);  // new rows are appended after any kept from the previous mesh
-  // A function meets few distinct spans in each direction: look its rows up in a short list first.
-  struct SpanRow {
-    double a, b;
-    std::uint32_t row;
+  RowCache cache(table);
+  auto add_term = [&](std::size_t v, std::uint32_t e, const FrameKnots& k) {
+    std::uint32_t& slot = fill[e];
+    term_vertex_[slot] = static_cast<std::uint32_t>(v);
+    if (reuse[e] >= 0) {  // copied below
+      ++slot;
+      return;
+    }
+    const FaceRect& r = rects_[e];
+    const Rows rows{cache.get(k.u, r.u0, r.u1), cache.get(k.v, r.v0, r.v1)};
+    if (options_.dense_operators) {
+      term_rows_[slot] = {static_cast<std::uint32_t>(dense_.size()), kDense};
+      dense_.push_back(kronecker(rows_[rows.s], rows_[rows.t]));
+    } else {
+      term_rows_[slot] = rows;
+    }
+    ++slot;
   };
-  std::vector<SpanRow> srows, trows;
-  auto row_for = [&](std::vector<SpanRow>& cache, const std::array<double, 5>& k, double a,
-                     double b) {
-    for (const SpanRow& r : cache)
-      if (r.a == a && r.b == b) return r.row;
-    const std::uint32_t r = table.get(k, a, b);
-    cache.push_back({a, b, r});
-    return r;
-  };
-  for (std::size_t v = 0; v < knots.size(); ++v) {
-    if (m.is_isolated(VertexId(v))) continue;
-    const LocalKnots& k = knots[v];
-    srows.clear();
-    trows.clear();
-    std::uint32_t sfill = support_begin_[v];
-    for_each_element(v, [&](std::uint32_t e) {
-      support_[sfill++] = e;
-      if (reuse[e] >= 0) return;  // copied below
-      const ParamBox& b = boxes_[e];
-      const Rows r{row_for(srows, k.s, b.s0, b.s1), row_for(trows, k.t, b.t0, b.t1)};
-      if (options_.dense_operators) {
-        term_rows_[fill[e]] = {static_cast<std::uint32_t>(dense_.size()), kDense};
-        dense_.push_back(kronecker(rows_[r.s], rows_[r.t]));
-      } else {
-        term_rows_[fill[e]] = r;
-      }
-      term_vertex_[fill[e]++] = static_cast<std::uint32_t>(v);
-    });
+  Scratch sc = scratch();
+  for (std::size_t v = 0; v < anchors.size(); ++v) {
+    if (!is_function(v)) continue;
+    cache.clear();
+    if (!walk) {  // the knots are the chart's on every element
+      const LocalKnots& k = (*chart_knots)[v];
+      const FrameKnots fk{k.s, k.t};
+      for (std::uint32_t e : support(VertexId(v))) add_term(v, e, fk);
+    } else {
+      for_each_element(sc, v, [&](std::uint32_t e, const FrameKnots& k) { add_term(v, e, k); });
+    }
   }
   n_rebuilt_ = 0;
-  for (std::size_t e = 0; e < boxes_.size(); ++e) {
+  for (std::size_t e = 0; e < ne; ++e) {
     if (reuse[e] < 0) {
       ++n_rebuilt_;
       continue;
@@ -357,7 +690,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       term_rows_[k].s = static_cast<std::uint32_t>(dense_.size() - 1);
     }
   }
-  parallel_for(boxes_.size(), [&](std::size_t begin, std::size_t end) {
+  parallel_for(ne, [&](std::size_t begin, std::size_t end) {
     for (std::size_t e = begin; e < end; ++e) {
       if (reuse[e] >= 0) {
         patches_[e] = previous->patches_[static_cast<std::size_t>(reuse[e])];
@@ -367,6 +700,17 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       }
     }
   });
+}
+
+FrameMap BezierMesh::to_patch(FaceId f) const {
+  return {turn(0, -face_u_dir_[f.idx()]), face_origin_[f.idx()]};
+}
+
+BezierMesh::FaceGrid BezierMesh::grid(FaceId f) const {
+  const std::uint32_t* b = face_lines_begin_.data() + 2 * f.idx();
+  return {{face_lines_.data() + b[0], b[1] - b[0]},
+          {face_lines_.data() + b[1], b[2] - b[1]},
+          face_cells_.data() + face_cells_begin_[f.idx()]};
 }
 
 void BezierMesh::compute_patch(std::size_t e, const TSpline& ts) {
@@ -404,10 +748,10 @@ void BezierMesh::compute_patch(std::size_t e, const TSpline& ts) {
 }
 
 std::size_t BezierMesh::update_all(const TSpline& ts) {
-  parallel_for(boxes_.size(), [&](std::size_t begin, std::size_t end) {
+  parallel_for(rects_.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t e = begin; e < end; ++e) compute_patch(e, ts);
   });
-  return boxes_.size();
+  return rects_.size();
 }
 
 std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexId> moved) {
@@ -429,6 +773,7 @@ std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexI
 }
 
 std::int64_t BezierMesh::find(Param p) const {
+  if (!has_chart_) return -1;
   if (!bounds_.contains(p)) {  // on the edge to rounding, or outside
     p = bounds_.snap_in(p, tol::kKnotRelative);
     if (!bounds_.contains(p)) return -1;
@@ -465,7 +810,7 @@ std::vector<std::array<double, 16>> BezierMesh::operator_rows(std::size_t e) con
 }
 
 ExtractStats BezierMesh::stats() const {
-  return {boxes_.size(), term_vertex_.size(), rows_.size(), dense_.size()};
+  return {rects_.size(), term_vertex_.size(), rows_.size(), dense_.size()};
 }
 
 OperatorKind BezierMesh::operator_kind(std::size_t e) const {
@@ -483,50 +828,118 @@ std::optional<SurfaceLocation> BezierMesh::locate(Param p) const {
                          (p.t - b.t0) / b.height()};
 }
 
+std::vector<BezierMesh::Run> BezierMesh::runs_beside(FaceId f, bool across_p, double c, int sign,
+                                                     double lo, double hi) const {
+  const double tol = tolerance_;
+  const FaceGrid g = grid(f);
+  std::vector<Run> runs;
+  if (g.p.empty()) return runs;
+  const std::span<const double> lines = across_p ? g.p : g.q, along = across_p ? g.q : g.p;
+  const std::size_t li = first_line(lines, c, tol);
+  if (li >= lines.size() || lines[li] > c + tol) return runs;
+  if (sign > 0 ? li + 1 >= lines.size() : li == 0) return runs;
+  const std::size_t fixed = sign > 0 ? li : li - 1;
+  // Ends found through another face's frame are lines of this one to rounding.
+  lo = snap_to_line(along, lo, tol);
+  hi = snap_to_line(along, hi, tol);
+  std::size_t x = first_line(along, lo, -tol);  // first line above lo + tol
+  x = x > 0 ? x - 1 : 0;
+  for (; x + 1 < along.size() && along[x] < hi - tol; ++x) {
+    const std::uint32_t e = across_p ? g.at(fixed, x) : g.at(x, fixed);
+    const double a = std::max(along[x], lo), z = std::min(along[x + 1], hi);
+    if (!runs.empty() && runs.back().element == e)
+      runs.back().to = z;
+    else
+      runs.push_back({e, a, z});
+  }
+  return runs;
+}
+
 bool BezierMesh::is_boundary_side(std::size_t e, int k) const {
   return piece_at(neighbours(e, k), 0.5) == nullptr;
 }
 
 std::vector<SideNeighbour> BezierMesh::neighbours(std::size_t e, int k) const {
-  // Beyond the side, the cells next to it, grouped into runs of one element; positions along
-  // both sides from the chart coordinates of the runs' ends.
-  const int ci = static_cast<int>(s_lines_.size()) - 1, cj = static_cast<int>(t_lines_.size()) - 1;
-  auto at = [&](int x, int y) {
-    return cell_element_[static_cast<std::size_t>(x) + static_cast<std::size_t>(ci) * y];
+  // Side k of the element as a piece of a line of its face's patch axes: p = c for sides 1 and 3,
+  // q = c for 0 and 2; sides 0 and 1 run toward larger coordinates. Beyond it lie either more
+  // cells of the face or, on the face's side, the faces across (through the frame transitions).
+  const double tol = tolerance_;
+  const FaceId f = frames_[e].face;
+  const FaceRect& r = rects_[e];
+  const bool across_p = k % 2 == 1;
+  const double c = k == 0 ? r.v0 : k == 1 ? r.u1 : k == 2 ? r.v1 : r.u0;
+  const int sign = k == 1 || k == 2 ? 1 : -1;
+  const double lo = across_p ? r.v0 : r.u0, hi = across_p ? r.v1 : r.u1;
+  // Position along side k of rectangle q of coordinate x along the side's line.
+  auto pos = [](const FaceRect& q, int side, double x) {
+    return side == 0   ? (x - q.u0) / (q.u1 - q.u0)
+           : side == 1 ? (x - q.v0) / (q.v1 - q.v0)
+           : side == 2 ? (q.u1 - x) / (q.u1 - q.u0)
+                       : (q.v1 - x) / (q.v1 - q.v0);
   };
-  // Position of chart coordinate x on side k of box q: sides 0 and 1 run up, 2 and 3 down.
-  auto pos = [](const ParamBox& q, int side, double x) {
-    return side == 0   ? (x - q.s0) / q.width()
-           : side == 1 ? (x - q.t0) / q.height()
-           : side == 2 ? (q.s1 - x) / q.width()
-                       : (q.t1 - x) / q.height();
-  };
-  const ParamBox& b = boxes_[e];
-  const int i0 = s_locate_.index(b.s0), i1 = s_locate_.index(b.s1);
-  const int j0 = t_locate_.index(b.t0), j1 = t_locate_.index(b.t1);
-  const bool along_s = k % 2 == 0;
-  const int fixed = k == 0 ? j0 - 1 : k == 1 ? i1 : k == 2 ? j1 : i0 - 1;
-  const int lo = along_s ? i0 : j0, hi = along_s ? i1 : j1;
-  const std::vector<double>& lines = along_s ? s_lines_ : t_lines_;
-  const int other = (k + 2) % 4;
-  const bool up = k < 2;  // this side runs toward larger coordinates
-  std::vector<SideNeighbour> runs;
-  if (fixed < 0 || fixed >= (along_s ? cj : ci)) return runs;
-  for (int c = lo; c < hi;) {
-    const std::int32_t n = along_s ? at(c, fixed) : at(fixed, c);
-    int d = c + 1;
-    while (d < hi && (along_s ? at(d, fixed) : at(fixed, d)) == n) ++d;
-    if (n >= 0) {
-      const ParamBox& nb = boxes_[static_cast<std::size_t>(n)];
-      const double a = lines[static_cast<std::size_t>(c)], z = lines[static_cast<std::size_t>(d)];
-      runs.push_back({static_cast<std::uint32_t>(n), other, pos(b, k, up ? a : z),
-                      pos(b, k, up ? z : a), pos(nb, other, up ? a : z),
-                      pos(nb, other, up ? z : a)});
+  std::vector<SideNeighbour> out;
+  // A neighbour n beside us from x0 to x1 (our line's coordinates), y0 to y1 on its own line.
+  auto add = [&](std::uint32_t n, int their_side, double x0, double x1, double y0, double y1) {
+    const FaceRect& q = rects_[n];
+    SideNeighbour s{n,
+                    their_side,
+                    std::clamp(pos(r, k, x0), 0.0, 1.0),
+                    std::clamp(pos(r, k, x1), 0.0, 1.0),
+                    std::clamp(pos(q, their_side, y0), 0.0, 1.0),
+                    std::clamp(pos(q, their_side, y1), 0.0, 1.0)};
+    if (s.from > s.to) {
+      std::swap(s.from, s.to);
+      std::swap(s.their_from, s.their_to);
     }
-    c = d;
+    if (s.to - s.from > 0) out.push_back(s);
+  };
+  const FaceGrid g = grid(f);
+  const bool on_face_side = across_p ? (sign > 0 ? c >= g.p.back() - tol : c <= g.p.front() + tol)
+                                     : (sign > 0 ? c >= g.q.back() - tol : c <= g.q.front() + tol);
+  if (!on_face_side) {
+    for (const Run& run : runs_beside(f, across_p, c, sign, lo, hi))
+      add(run.element, (k + 2) % 4, run.from, run.to, run.from, run.to);
+  } else {
+    // The face's side beyond: outward direction in patch axes, then in the face's frame.
+    const LocalDir out_patch = k == 0 ? 3 : k == 1 ? 0 : k == 2 ? 1 : 2;
+    const int face_side = turn(turn(out_patch, frames_[e].u_dir), 1);
+    for (std::uint32_t a = across_begin_[f.idx()]; a < across_begin_[f.idx() + 1]; ++a) {
+      const Across& x = across_[a];
+      if (x.side != face_side) continue;
+      const FaceId h(x.face);
+      // Our patch axes to theirs, and their face's rectangle in ours.
+      const FrameMap their_to_ours{x.turns, x.offset};
+      const FrameMap to_them =
+          to_patch(f).inverse().then(their_to_ours.inverse()).then(to_patch(h));
+      const FaceGrid hg = grid(h);
+      const FaceRect theirs =
+          to_them.inverse().apply(FaceRect{hg.p.front(), hg.p.back(), hg.q.front(), hg.q.back()});
+      double a0 = std::max(lo, across_p ? theirs.v0 : theirs.u0);
+      double a1 = std::min(hi, across_p ? theirs.v1 : theirs.u1);
+      if (a1 - a0 <= tol) continue;
+      if (a0 - lo <= tol) a0 = lo;  // the ends of our side, to rounding
+      if (hi - a1 <= tol) a1 = hi;
+      auto point = [&](double t) { return across_p ? FaceUV{c, t} : FaceUV{t, c}; };
+      const FaceUV pa = to_them.apply(point(a0)), pz = to_them.apply(point(a1));
+      // Their line, and the side of it their cells lie on.
+      const bool their_across_p = std::abs(pa.u - pz.u) <= tol;
+      const double tc = their_across_p ? 0.5 * (pa.u + pz.u) : 0.5 * (pa.v + pz.v);
+      const double fa = their_across_p ? pa.v : pa.u, fz = their_across_p ? pz.v : pz.u;
+      const double face_lo = their_across_p ? hg.p.front() : hg.q.front();
+      const int their_sign = std::abs(tc - face_lo) <= tol ? 1 : -1;
+      const int their_side = their_across_p ? (their_sign > 0 ? 3 : 1) : (their_sign > 0 ? 0 : 2);
+      auto ours = [&](double y) { return y == fz ? a1 : a0 + (y - fa) * (a1 - a0) / (fz - fa); };
+      for (const Run& run :
+           runs_beside(h, their_across_p, tc, their_sign, std::min(fa, fz), std::max(fa, fz)))
+        add(run.element, their_side, ours(run.from), ours(run.to), run.from, run.to);
+    }
   }
-  if (!up) std::reverse(runs.begin(), runs.end());  // in order along the side
-  return runs;
+  std::sort(out.begin(), out.end(),
+            [](const SideNeighbour& a, const SideNeighbour& b) { return a.from < b.from; });
+  // Pieces found through different faces' frames meet to rounding: make them meet exactly.
+  for (std::size_t i = 1; i < out.size(); ++i)
+    if (std::abs(out[i].from - out[i - 1].to) <= 1e-12) out[i].from = out[i - 1].to;
+  return out;
 }
 
 SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double dv,
@@ -569,7 +982,8 @@ SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double
       continue;
     }
     // The rest of the step along this side and out through it, in knot lengths.
-    const double lu = boxes_[l.element].width(), lv = boxes_[l.element].height();
+    const FaceRect& lr = rects_[l.element];
+    const double lu = lr.u1 - lr.u0, lv = lr.v1 - lr.v0;
     const double along = side == 0   ? ru * lu
                          : side == 1 ? rv * lv
                          : side == 2 ? -ru * lu
@@ -578,7 +992,8 @@ SurfaceLocation BezierMesh::walk(const SurfaceLocation& start, double du, double
     // The neighbour's side runs the other way; "out" of this element is "in" to that one.
     const int k = next->side;
     const auto uv = side_point(k, std::clamp(next->theirs(x), 0.0, 1.0));
-    const double mu = boxes_[next->element].width(), mv = boxes_[next->element].height();
+    const FaceRect& nr = rects_[next->element];
+    const double mu = nr.u1 - nr.u0, mv = nr.v1 - nr.v0;
     const double a = -along, in = out;
     du = k == 0 ? a / mu : k == 1 ? -in / mu : k == 2 ? -a / mu : in / mu;
     dv = k == 0 ? in / mv : k == 1 ? a / mv : k == 2 ? -in / mv : -a / mv;

@@ -11,14 +11,17 @@
 /// sum, so non-standard T-splines come out as the rational patches they are (algorithms.md 3.4).
 ///
 /// Every element is keyed by where it lies on the T-mesh: its face and its rectangle in the
-/// face's frame (knots/face_frames.h). (Today the elements, their frames and their neighbours are
-/// still cut from the chart's grid of knot lines; cutting per face is the next step.) Each element
-/// stores its operator in one of two
+/// face's frame (knots/face_frames.h). Each face is cut on its own, in its own frame, by the knot
+/// lines of the functions whose supports reach it (found by walking the faces, support_walk.h),
+/// with no global chart; neighbours across element sides come from the face's cells and, across
+/// face sides, from the T-mesh's edges and their frame transitions. Each element stores its
+/// operator in one of two
 /// forms, chosen per element: the pair of 1-D Bernstein rows of each function (a tensor-product
 /// function restricted to a rectangle, the usual case and 8 numbers a term), or a dense 16-entry
 /// row (what the star-point layer produces, where the functions are not products). A surface
 /// location is (element, u, v) with (u, v) in [0, 1]^2 of the element's patch (SurfaceLocation);
-/// the global (s, t) chart is a thin layer on top where one exists (find, locate, box).
+/// the global (s, t) chart is a thin layer on top where one exists (find, locate, box); there a
+/// patch's u axis runs along the chart's +s. Elements are numbered face by face.
 ///
 /// Built once per topology. Moving control points re-applies the stored operators to the patches
 /// in the moved points' supports only (update_points). Reads are const and thread-safe; updates
@@ -31,6 +34,7 @@
 #include <vector>
 
 #include "loftsman/core/huge_page_allocator.h"
+#include "loftsman/extract/support_walk.h"
 #include "loftsman/knots/tspline.h"
 
 namespace loftsman {
@@ -113,6 +117,10 @@ struct ExtractOptions {
   /// Store every element's operator dense (OperatorKind::kDense) instead of as 1-D rows: the
   /// path star-point elements take, here for every element (the same patches, more memory).
   bool dense_operators = false;
+  /// Find the faces each support covers by walking the T-mesh from the anchor's face, as on a
+  /// surface without a chart, even where there is one (there the chart's cells index the faces
+  /// faster, with the same result). For tests.
+  bool walk_faces = false;
 };
 
 /// Finds the knot span of a value in sorted knot lines in O(1) on average: a uniform bucket table
@@ -175,11 +183,18 @@ class BezierMesh {
   /// from a previous mesh).
   std::size_t n_rebuilt() const { return n_rebuilt_; }
 
-  std::size_t n_elements() const { return boxes_.size(); }
+  std::size_t n_elements() const { return rects_.size(); }
   BezierElement element(std::size_t e) const {
-    return {boxes_[e],  patches_[e],       polynomial_[e] != 0,
-            frames_[e], boxes_[e].width(), boxes_[e].height()};
+    return {has_chart_ ? boxes_[e] : kNoBox,
+            patches_[e],
+            polynomial_[e] != 0,
+            frames_[e],
+            rects_[e].u1 - rects_[e].u0,
+            rects_[e].v1 - rects_[e].v0};
   }
+  /// True where the surface has a global (s, t) chart: then boxes(), find(), locate(),
+  /// chart_param() and the cell grid exist; without one they are empty (find gives -1).
+  bool has_chart() const { return has_chart_; }
   OperatorKind operator_kind(std::size_t e) const;
   /// The elements beyond side k of element e (SideNeighbour), in order along the side; gaps are
   /// where the side is on the boundary of the domain. Found on request (a few cells' work), not
@@ -240,10 +255,39 @@ class BezierMesh {
     std::uint32_t s, t;  // indices into rows_; t == kDense: s indexes dense_
   };
   static constexpr std::uint32_t kDense = UINT32_MAX;
+  static constexpr ParamBox kNoBox{1, 0, 1, 0};
+  // A face's cells: its knot lines along the patch axes and the element of each cell.
+  struct FaceGrid {
+    std::span<const double> p, q;
+    const std::uint32_t* cells;  // cell (i, j) is cells[i + (p.size() - 1) * j]
+    std::uint32_t at(std::size_t i, std::size_t j) const { return cells[i + (p.size() - 1) * j]; }
+  };
+  // A face across a side of a face, with the map from that face's frame into its own.
+  struct Across {
+    std::uint32_t face;
+    std::int8_t side;   // the side of the first face it lies across
+    std::int8_t turns;  // with offset, the FrameMap from its frame into the first face's
+    FaceUV offset;
+  };
+  // A run of a face's elements beside one of its knot lines.
+  struct Run {
+    std::uint32_t element;
+    double from, to;  // along the line, in the face's patch axes
+  };
   void build(const TSpline& ts, const BezierMesh* previous, const TSpline* before);
   void compute_patch(std::size_t e, const TSpline& ts);
+  FaceGrid grid(FaceId f) const;
+  // The map from face f's frame into its patch axes.
+  FrameMap to_patch(FaceId f) const;
+  // The elements of face f beside its line (p = c if across_p, else q = c) on the side of larger
+  // (sign > 0) or smaller coordinates, between lo and hi along the line, in order.
+  std::vector<Run> runs_beside(FaceId f, bool across_p, double c, int sign, double lo,
+                               double hi) const;
 
-  // Elements as parallel arrays: boxes, patches (the bulk of the memory) and polynomial flags.
+  // Elements as parallel arrays: rectangles in their face's patch axes (the face frame turned so
+  // that u runs along ElementFrame::u_dir), chart boxes (with a chart), patches (the bulk of the
+  // memory) and polynomial flags.
+  BigVector<FaceRect> rects_;
   BigVector<ParamBox> boxes_;
   BigVector<BezierPatch> patches_;
   BigVector<char> polynomial_;
@@ -253,9 +297,21 @@ class BezierMesh {
   std::vector<std::array<double, 4>> rows_;
   std::vector<std::array<double, 16>> dense_;  // dense operator rows (OperatorKind::kDense)
   BigVector<ElementFrame> frames_;
+  // Per face: its patch axes (its frame turned so that u runs along u_dir, then shifted by the
+  // origin: the chart's (s, t) of its corner 0 where there is a chart), its knot lines in them (p
+  // then q, CSR by 2 f) and the element of each of its cells.
+  std::vector<std::int8_t> face_u_dir_;
+  BigVector<FaceUV> face_origin_;
+  BigVector<std::uint32_t> face_lines_begin_, face_cells_begin_;
+  BigVector<double> face_lines_;
+  BigVector<std::uint32_t> face_cells_;
+  BigVector<std::uint32_t> across_begin_;  // CSR by face: the faces across its sides
+  BigVector<Across> across_;
+  double tolerance_ = 0;  // FaceFrames::tolerance: coordinates closer than this are one line
+  bool has_chart_ = false;
   ExtractOptions options_;
   BigVector<std::uint32_t> support_begin_, support_;  // CSR: elements of vertex v
-  std::vector<double> s_lines_, t_lines_;             // the cell grid
+  std::vector<double> s_lines_, t_lines_;             // the chart's cell grid
   SpanLocator s_locate_, t_locate_;
   BigVector<std::int32_t> cell_element_;  // element of each cell, -1 outside
   ParamBox bounds_;
