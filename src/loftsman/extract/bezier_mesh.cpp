@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -139,15 +140,16 @@ void cut_face(const FaceRect& r, std::span<const Segment> segments, double tol, 
     }
 }
 
-// A function's 1-D rows on the elements of its support, looked up by its knots and the element's
-// span in a short list before the hash table: one function meets few distinct spans.
+// A function's 1-D rows on the elements of its support, in one direction, looked up by the
+// element's span (and the knots, unless they are the same on every element: the chart's) in a
+// short list before the hash table: one function meets few distinct spans.
 class RowCache {
  public:
-  explicit RowCache(RowTable& table) : table_(table) {}
+  RowCache(RowTable& table, bool same_knots) : table_(table), same_knots_(same_knots) {}
   void clear() { rows_.clear(); }
   std::uint32_t get(const std::array<double, 5>& k, double a, double b) {
     for (const Entry& e : rows_)
-      if (e.a == a && e.b == b && e.k == k) return e.row;
+      if (e.a == a && e.b == b && (same_knots_ || e.k == k)) return e.row;
     std::array<double, 5> n;
     const double h = b - a;
     for (int i = 0; i < 5; ++i) n[i] = (k[i] - a) / h;
@@ -163,6 +165,7 @@ class RowCache {
     std::uint32_t row;
   };
   RowTable& table_;
+  bool same_knots_;
   std::vector<Entry> rows_;
 };
 
@@ -290,19 +293,17 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       cross(cross, h, FrameMap{}, static_cast<std::int8_t>(m.side_of(h)), 0);
     });
   };
-  across_begin_.assign(nf + 1, 0);
-  parallel_for(nf, [&](std::size_t begin, std::size_t end) {
+  // Built on a thread of its own while the rest goes on (much of it on one core), joined before
+  // the patches are computed.
+  std::future<void> across_done = std::async(std::launch::async, [&] {
     std::vector<Across> out;
-    for (std::size_t f = begin; f < end; ++f) {
+    across_begin_.assign(nf + 1, 0);
+    for (std::size_t f = 0; f < nf; ++f) {
       faces_across(f, out);
-      across_begin_[f + 1] = static_cast<std::uint32_t>(out.size());
+      across_begin_[f + 1] = across_begin_[f] + static_cast<std::uint32_t>(out.size());
     }
-  });
-  for (std::size_t f = 0; f < nf; ++f) across_begin_[f + 1] += across_begin_[f];
-  across_.resize(across_begin_[nf]);
-  parallel_for(nf, [&](std::size_t begin, std::size_t end) {
-    std::vector<Across> out;
-    for (std::size_t f = begin; f < end; ++f) {
+    across_.resize(across_begin_[nf]);
+    for (std::size_t f = 0; f < nf; ++f) {
       faces_across(f, out);
       std::copy(out.begin(), out.end(), across_.begin() + across_begin_[f]);
     }
@@ -638,7 +639,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   term_rows_.resize(term_begin_.back());
   std::vector<std::uint32_t> fill(term_begin_.begin(), term_begin_.end() - 1);
   RowTable table(rows_);  // new rows are appended after any kept from the previous mesh
-  RowCache cache(table);
+  RowCache u_rows(table, !walk), v_rows(table, !walk);
   auto add_term = [&](std::size_t v, std::uint32_t e, const FrameKnots& k) {
     std::uint32_t& slot = fill[e];
     term_vertex_[slot] = static_cast<std::uint32_t>(v);
@@ -647,7 +648,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       return;
     }
     const FaceRect& r = rects_[e];
-    const Rows rows{cache.get(k.u, r.u0, r.u1), cache.get(k.v, r.v0, r.v1)};
+    const Rows rows{u_rows.get(k.u, r.u0, r.u1), v_rows.get(k.v, r.v0, r.v1)};
     if (options_.dense_operators) {
       term_rows_[slot] = {static_cast<std::uint32_t>(dense_.size()), kDense};
       dense_.push_back(kronecker(rows_[rows.s], rows_[rows.t]));
@@ -659,7 +660,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   Scratch sc = scratch();
   for (std::size_t v = 0; v < anchors.size(); ++v) {
     if (!is_function(v)) continue;
-    cache.clear();
+    u_rows.clear();
+    v_rows.clear();
     if (!walk) {  // the knots are the chart's on every element
       const LocalKnots& k = (*chart_knots)[v];
       const FrameKnots fk{k.s, k.t};
@@ -668,6 +670,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       for_each_element(sc, v, [&](std::uint32_t e, const FrameKnots& k) { add_term(v, e, k); });
     }
   }
+  across_done.get();
   n_rebuilt_ = 0;
   for (std::size_t e = 0; e < ne; ++e) {
     if (reuse[e] < 0) {
