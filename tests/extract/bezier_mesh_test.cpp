@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/eval/surface_evaluator.h"
+#include "loftsman/eval/tessellate.h"
 #include "loftsman/knots/builders.h"
 #include "support/chart_cut.h"
 #include "support/meshes.h"
@@ -411,6 +413,45 @@ TEST(BezierMeshFrames, BoundarySidesAreTheDomainsOutline) {
 // Element sides know their neighbours through the per-element API: each shared piece is listed from
 // both sides with the same ranges swapped, the pieces cover every interior side, and the two
 // patches give the same point at matching positions (the cache is watertight across element sides).
+// Returns the number of pieces.
+std::size_t expect_neighbours_mutual_and_meeting(const BezierMesh& bm, double size) {
+  const SurfaceEvaluator ev(bm);
+  std::size_t pieces = 0;
+  for (std::size_t e = 0; e < bm.n_elements(); ++e)
+    for (int k = 0; k < 4; ++k) {
+      double covered = 0, last = 0;
+      for (const SideNeighbour& n : bm.neighbours(e, k)) {
+        ++pieces;
+        EXPECT_LT(n.from, n.to);
+        EXPECT_GT(n.their_from, n.their_to);
+        EXPECT_GE(n.from, last - 1e-15);  // in order along the side
+        last = n.to;
+        covered += n.to - n.from;
+        // Listed the other way round from the neighbour.
+        bool mutual = false;
+        for (const SideNeighbour& m : bm.neighbours(n.element, n.side))
+          mutual |= m.element == e && m.side == k && std::abs(m.from - n.their_to) < 1e-14 &&
+                    std::abs(m.to - n.their_from) < 1e-14;
+        EXPECT_TRUE(mutual) << "element " << e << " side " << k;
+        for (double f : {0.0, 0.3, 0.71, 1.0}) {
+          const double x = n.from + f * (n.to - n.from),
+                       y = n.their_from + f * (n.their_to - n.their_from);
+          const auto a = side_point(k, x), b = side_point(n.side, y);
+          const Point3 pa = ev.point(SurfaceLocation(static_cast<std::uint32_t>(e), a[0], a[1]));
+          const Point3 pb = ev.point(SurfaceLocation(n.element, b[0], b[1]));
+          EXPECT_LE(distance(pa, pb), 1e-13 * size)
+              << "element " << e << " side " << k << " at " << f;
+        }
+      }
+      // A side is covered wholly by neighbours or lies on the boundary (rectangular domains).
+      if (!bm.is_boundary_side(e, k))
+        EXPECT_NEAR(covered, 1.0, 1e-13) << "element " << e << " side " << k;
+      else
+        EXPECT_EQ(covered, 0.0);
+    }
+  return pieces;
+}
+
 TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
   std::mt19937 rng(77);
   for (int c = 0; c < 6; ++c) {
@@ -418,42 +459,150 @@ TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
         rng, {.removals = 3 + c, .zero_intervals = c % 2 == 1, .weights = c >= 3});
     ASSERT_TRUE(ts.has_value());
     const BezierMesh bm(*ts);
-    const SurfaceEvaluator ev(bm);
-    const double size = testing::max_coordinate(*ts);
-    std::size_t pieces = 0;
-    for (std::size_t e = 0; e < bm.n_elements(); ++e)
-      for (int k = 0; k < 4; ++k) {
-        double covered = 0, last = 0;
-        for (const SideNeighbour& n : bm.neighbours(e, k)) {
-          ++pieces;
-          EXPECT_LT(n.from, n.to);
-          EXPECT_GT(n.their_from, n.their_to);
-          EXPECT_GE(n.from, last - 1e-15);  // in order along the side
-          last = n.to;
-          covered += n.to - n.from;
-          // Listed the other way round from the neighbour.
-          bool mutual = false;
-          for (const SideNeighbour& m : bm.neighbours(n.element, n.side))
-            mutual |= m.element == e && m.side == k && std::abs(m.from - n.their_to) < 1e-14 &&
-                      std::abs(m.to - n.their_from) < 1e-14;
-          EXPECT_TRUE(mutual) << "element " << e << " side " << k;
-          for (double f : {0.0, 0.3, 0.71, 1.0}) {
-            const double x = n.from + f * (n.to - n.from),
-                         y = n.their_from + f * (n.their_to - n.their_from);
-            const auto a = side_point(k, x), b = side_point(n.side, y);
-            const Point3 pa = ev.point(SurfaceLocation(static_cast<std::uint32_t>(e), a[0], a[1]));
-            const Point3 pb = ev.point(SurfaceLocation(n.element, b[0], b[1]));
-            EXPECT_LE(distance(pa, pb), 1e-13 * size)
-                << "element " << e << " side " << k << " at " << f;
-          }
-        }
-        // A side is covered wholly by neighbours or lies on the boundary (rectangular domains).
-        if (!bm.is_boundary_side(e, k))
-          EXPECT_NEAR(covered, 1.0, 1e-13) << "element " << e << " side " << k;
-        else
-          EXPECT_EQ(covered, 0.0);
+    EXPECT_GT(expect_neighbours_mutual_and_meeting(bm, testing::max_coordinate(*ts)),
+              2 * bm.n_elements());
+  }
+}
+
+// The point of face f's frame at (u, v) of an element's patch, and back (ElementFrame: the patch's
+// u axis runs along face direction u_dir, its v axis a quarter turn on).
+FaceUV face_point(const ElementFrame& fr, double u, double v) {
+  const FaceRect& r = fr.local;
+  const double w = r.u1 - r.u0, h = r.v1 - r.v0;
+  switch (fr.u_dir) {
+    case 0:
+      return {r.u0 + u * w, r.v0 + v * h};
+    case 1:
+      return {r.u1 - v * w, r.v0 + u * h};
+    case 2:
+      return {r.u1 - u * w, r.v1 - v * h};
+    default:
+      return {r.u0 + v * w, r.v1 - u * h};
+  }
+}
+std::array<double, 2> patch_uv(const ElementFrame& fr, const FaceUV& p) {
+  const FaceRect& r = fr.local;
+  const double x = (p.u - r.u0) / (r.u1 - r.u0), y = (p.v - r.v0) / (r.v1 - r.v0);
+  switch (fr.u_dir) {
+    case 0:
+      return {x, y};
+    case 1:
+      return {y, 1 - x};
+    case 2:
+      return {1 - x, 1 - y};
+    default:
+      return {1 - y, x};
+  }
+}
+
+// Built as on a surface without a chart (ExtractOptions::face_axes: the faces walked, every
+// face's patches in the face's own frame, here turned at random against its neighbours, no chart
+// layer), the cache is the same surface through the per-element API alone: the elements tile the
+// same faces with the same points and normals, neighbours are mutual and the patches meet along
+// them, walks cross element sides alike, and the tessellation is watertight with the same area.
+TEST(BezierMeshFaces, WithoutAChartThePerElementApiGivesTheSameSurface) {
+  std::mt19937 rng(19);
+  for (int c = 0; c < 12; ++c) {
+    const auto base = testing::random_tmesh(
+        rng, {.removals = 2 + c, .zero_intervals = c % 2 == 1, .weights = c % 3 == 0});
+    ASSERT_TRUE(base.has_value());
+    const TSpline ts = testing::with_turned_frames(*base, 300u + c);
+    SCOPED_TRACE("mesh " + std::to_string(c));
+    const BezierMesh charted(ts), free(ts, {.face_axes = true});
+    ASSERT_FALSE(free.has_chart());
+    EXPECT_EQ(free.find({1.0, 1.0}), -1);
+    const double size = testing::max_coordinate(ts);
+    const SurfaceEvaluator ef(free), ec(charted);
+    // The charted element of face f whose rectangle holds point p of that face's frame.
+    std::map<std::uint32_t, std::vector<std::uint32_t>> of_face;
+    for (std::size_t e = 0; e < charted.n_elements(); ++e)
+      of_face[charted.element(e).frame.face.idx()].push_back(static_cast<std::uint32_t>(e));
+    auto charted_at = [&](FaceId f, const FaceUV& p) -> std::optional<SurfaceLocation> {
+      for (std::uint32_t e : of_face[f.idx()]) {
+        const FaceRect& r = charted.element(e).frame.local;
+        const double t = 1e-12 * size;
+        if (p.u < r.u0 - t || p.u > r.u1 + t || p.v < r.v0 - t || p.v > r.v1 + t) continue;
+        const auto uv = patch_uv(charted.element(e).frame, p);
+        return SurfaceLocation(e, std::clamp(uv[0], 0.0, 1.0), std::clamp(uv[1], 0.0, 1.0));
       }
-    EXPECT_GT(pieces, 2 * bm.n_elements());
+      return std::nullopt;
+    };
+    int turned = 0;
+    double area_free = 0, area_charted = 0;
+    for (std::size_t e = 0; e < charted.n_elements(); ++e) {
+      const FaceRect& r = charted.element(e).frame.local;
+      area_charted += (r.u1 - r.u0) * (r.v1 - r.v0);
+      turned += charted.element(e).frame.u_dir != 0;
+    }
+    for (std::size_t e = 0; e < free.n_elements(); ++e) {
+      const ElementFrame& a = free.element(e).frame;
+      const FaceRect& r = a.local;
+      area_free += (r.u1 - r.u0) * (r.v1 - r.v0);
+      EXPECT_EQ(a.u_dir, 0);
+      for (const auto& [u, v] : {std::pair{0.0, 0.0}, {0.3, 0.8}, {1.0, 0.45}, {0.6, 1.0}}) {
+        const auto lb = charted_at(a.face, face_point(a, u, v));
+        ASSERT_TRUE(lb.has_value()) << "element " << e;
+        const SurfaceLocation la(static_cast<std::uint32_t>(e), u, v);
+        EXPECT_LE(distance(ef.point(la), ec.point(*lb)), 1e-13 * size) << "element " << e;
+        EXPECT_LE(norm(ef.point_normal(la).n.as_vec() - ec.point_normal(*lb).n.as_vec()), 1e-10)
+            << "element " << e;
+      }
+    }
+    // The elements tile the same faces.
+    EXPECT_NEAR(area_free, area_charted, 1e-12 * area_charted);
+    EXPECT_GT(turned, 0) << "no face frame was turned against the chart";
+    EXPECT_GT(expect_neighbours_mutual_and_meeting(free, size), 2 * free.n_elements());
+    // A walk of a few elements' length lands where it does in the charted cache.
+    for (std::size_t e = 0; e < free.n_elements(); e += 3) {
+      const SurfaceLocation l = free.walk({static_cast<std::uint32_t>(e), 0.5, 0.5}, 1.7, -0.9);
+      // The same start and step in the face's frame, in the charted element's patch coordinates.
+      const ElementFrame& fa = free.element(e).frame;
+      const auto start = charted_at(fa.face, face_point(fa, 0.5, 0.5));
+      ASSERT_TRUE(start.has_value());
+      const ElementFrame& fb = charted.element(start->element).frame;
+      const auto uv = patch_uv(fb, face_point(fa, 0.5, 0.5));
+      const auto to = patch_uv(fb, face_point(fa, 0.5 + 1.7, 0.5 - 0.9));
+      const SurfaceLocation m = charted.walk(*start, to[0] - uv[0], to[1] - uv[1]);
+      EXPECT_LE(distance(ef.point(l), ec.point(m)), 1e-12 * size) << "walk from " << e;
+    }
+    // Tessellations: watertight (every edge used at most twice, once only on the boundary) with
+    // the same triangles' area.
+    const TriangleMesh tf = tessellate(free, {.segments_per_span = 3});
+    const TriangleMesh tc = tessellate(charted, {.segments_per_span = 3});
+    EXPECT_TRUE(tf.params.empty());
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    for (const auto& t : tf.triangles)
+      for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+    // A vertex on the boundary lies on a side of its element that is on the domain's boundary.
+    auto on_boundary = [&](std::uint32_t x) {
+      const SurfaceLocation& l = tf.locations[x];
+      const double sides[4] = {l.v, 1 - l.u, 1 - l.v, l.u};
+      for (int k = 0; k < 4; ++k)
+        if (sides[k] == 0 && free.is_boundary_side(l.element, k)) return true;
+      return false;
+    };
+    std::size_t once = 0, once_charted = 0;
+    for (const auto& [edge, n] : uses) {
+      EXPECT_LE(n, 2);
+      if (n != 1) continue;
+      ++once;
+      EXPECT_TRUE(on_boundary(edge.first) && on_boundary(edge.second))
+          << "crack: edge " << edge.first << "-" << edge.second << " is used once inside";
+    }
+    uses.clear();
+    for (const auto& t : tc.triangles)
+      for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+    for (const auto& [edge, n] : uses) once_charted += n == 1;
+    EXPECT_GT(once, 0u);
+    EXPECT_GT(once_charted, 0u);
+    auto area = [](const TriangleMesh& t) {
+      double a = 0;
+      for (const auto& x : t.triangles)
+        a += 0.5 * norm(cross(t.positions[x[1]] - t.positions[x[0]],
+                              t.positions[x[2]] - t.positions[x[0]]));
+      return a;
+    };
+    EXPECT_NEAR(area(tf), area(tc), 1e-12 * area(tc));
   }
 }
 

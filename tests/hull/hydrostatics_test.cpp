@@ -6,7 +6,9 @@
 #include <cstdio>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/extract/bezier_mesh.h"
 #include "support/hull_shapes.h"
+#include "support/meshes.h"
 
 namespace loftsman {
 namespace {
@@ -85,6 +87,35 @@ void expect_wigley(const HullModel& hull, const Wigley& w, double d) {
 
 // The Wigley half hull as one bicubic patch and as 29 x 29 patches (the same surface, 1024
 // control points), symmetric: every closed form at the design draft, below and above it.
+// The hull layer uses only the per-element API: with every surface built as one without a chart
+// (ExtractOptions::face_axes: each face's patches in the face's own frame, the frames turned at
+// random, no chart layer), the ship's hydrostatics are those of the charted build, upright,
+// trimmed and heeled.
+TEST(Hydrostatics, SurfacesWithoutAChartGiveTheSameHydrostatics) {
+  const testing::Ship sh;
+  const std::vector<TSpline> surfaces = testing::ship_surfaces(sh);
+  std::vector<BezierMesh> chart_free;
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    chart_free.emplace_back(
+        testing::with_turned_frames(surfaces[i], 40u + static_cast<unsigned>(i)),
+        ExtractOptions{.face_axes = true});
+    ASSERT_FALSE(chart_free.back().has_chart());
+  }
+  const HullModel free(std::move(chart_free), true);
+  const HullModel charted = HullModel::from_tsplines(surfaces, true);
+  for (const FloatingCondition c : {FloatingCondition{sh.T, 0, 0}, FloatingCondition{sh.T, 1, 0},
+                                    FloatingCondition{0.8 * sh.T, -0.5, 5}}) {
+    const auto a = hydrostatics_rows(hydrostatics(free, c)),
+               b = hydrostatics_rows(hydrostatics(charted, c));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (a[k].key == "closure_error") continue;
+      EXPECT_NEAR(a[k].value, b[k].value, 1e-10 * std::max(std::abs(b[k].value), 1.0))
+          << a[k].key << " at trim " << c.trim_deg << ", heel " << c.heel_deg;
+    }
+  }
+}
+
 TEST(Hydrostatics, WigleyMatchesClosedForms) {
   const Wigley w{20, 2, 1.25, 1.75};
   for (int n : {1, 29}) {

@@ -164,7 +164,7 @@ TriangleMesh tessellate(const BezierMesh& mesh, const TessellateOptions& opt) {
   auto add_vertex = [&](const SurfaceLocation& l) {
     const auto id = static_cast<std::uint32_t>(out.positions.size());
     out.locations.push_back(l);
-    out.params.push_back(mesh.chart_param(l));
+    if (mesh.has_chart()) out.params.push_back(mesh.chart_param(l));
     if (opt.curvature) {
       const SurfacePoint sp = ev.evaluate(l);
       out.positions.push_back(sp.p);

@@ -22,10 +22,10 @@ namespace loftsman {
 
 struct TriangleMesh {
   std::vector<Point3> positions;
-  std::vector<Normal3> normals;   ///< surface normals at the vertices
+  std::vector<Normal3> normals;            ///< surface normals at the vertices
   std::vector<SurfaceLocation> locations;  ///< where each vertex lies on the surface
-  std::vector<Param> params;      ///< (s, t) of each vertex in the chart
-  std::vector<double> k1, k2;     ///< principal curvatures, when asked for
+  std::vector<Param> params;   ///< (s, t) of each vertex in the chart (none without one)
+  std::vector<double> k1, k2;  ///< principal curvatures, when asked for
   std::vector<std::array<std::uint32_t, 3>> triangles;  ///< counter-clockwise about the normal
 };
 
@@ -40,7 +40,7 @@ struct TessellateOptions {
   /// model size (the diagonal of the control points' box) / 64; < 0: no limit. Even sampling where
   /// the surface is flat: what a fit of the mesh, or a solver, needs.
   double max_edge = 0;
-  bool curvature = false;           ///< also fill k1, k2
+  bool curvature = false;  ///< also fill k1, k2
 };
 
 /// \throw InvalidInput on bad options.

@@ -209,7 +209,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   const FaceFrames& frames = ts.face_frames();
   const BigVector<AnchorKnots>& anchors = ts.anchor_knots();
   const ParameterizationResult& chart = ts.parameterization_result();
-  has_chart_ = chart.ok;
+  has_chart_ = chart.ok && !options_.face_axes;
   // With a chart its cells index the faces each support covers and the elements on them; without
   // one (or for tests, ExtractOptions::walk_faces) the faces are found by walking the T-mesh.
   const bool walk = !has_chart_ || options_.walk_faces;
@@ -265,7 +265,6 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // The faces of the domain across each face's sides, with the map from their frames into its
   // own. Rows of faces of zero width across the side (zero knot intervals) are crossed: the
   // elements beyond them are the neighbours.
-  // (Two passes, counting then filling in place: the table is big, a growing copy costs more.)
   auto faces_across = [&](std::size_t f, std::vector<Across>& out) {
     out.clear();
     if (!in_domain[f]) return;
@@ -293,8 +292,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       cross(cross, h, FrameMap{}, static_cast<std::int8_t>(m.side_of(h)), 0);
     });
   };
-  // Built on a thread of its own while the rest goes on (much of it on one core), joined before
-  // the patches are computed.
+  // The table is big: it is counted, then filled in place (a growing copy costs more), on a
+  // thread of its own while the rest goes on (much of it on one core), joined before the patches.
   std::future<void> across_done = std::async(std::launch::async, [&] {
     std::vector<Across> out;
     across_begin_.assign(nf + 1, 0);
@@ -345,13 +344,10 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     }
   }
 
-  // visit(face, knots) for every face of the domain that function v's support overlaps, with its
-  // knots in the face's patch axes: from the walk's frame maps (support_walk.h), or, through the
-  // chart's cells, the chart knots themselves (there the patch axes are the chart's).
   // The loops over supports run in parallel over blocks of vertices, each with its own scratch.
   struct Scratch {
     std::optional<SupportWalker> walker;
-    std::vector<std::uint32_t> face_stamp, stamp;  // the vertex that last met a face, an element
+    std::vector<std::uint32_t> stamp;  // the vertex that last met each element
   };
   auto in_blocks = [&](auto&& block) {
     parallel_for(
@@ -363,22 +359,12 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
         },
         2048);
   };
-  auto for_each_face = [&](Scratch& sc, std::size_t v, auto&& visit) {
-    if (walk) {
-      const AnchorKnots& a = anchors[v];
-      sc.walker->for_each_face(a, [&](FaceId g, const FrameMap& to_g) {
-        if (in_domain[g.idx()]) visit(g, map_knots(a, to_g.then(to_patch(g))));
-      });
-      return;
-    }
-    if (sc.face_stamp.empty()) sc.face_stamp.assign(nf, UINT32_MAX);
-    const LocalKnots& k = (*chart_knots)[v];
-    const FrameKnots fk{k.s, k.t};
-    chart_cells(k, [&](std::size_t c) {
-      const std::uint32_t g = cell_face[c];
-      if (g == UINT32_MAX || sc.face_stamp[g] == v) return;
-      sc.face_stamp[g] = static_cast<std::uint32_t>(v);
-      visit(FaceId(g), fk);
+  // visit(face, knots) for every face of the domain that function v's support overlaps, found by
+  // walking the faces (support_walk.h), with its knots in the face's patch axes.
+  auto walk_faces = [&](Scratch& sc, std::size_t v, auto&& visit) {
+    const AnchorKnots& a = anchors[v];
+    sc.walker->for_each_face(a, [&](FaceId g, const FrameMap& to_g) {
+      if (in_domain[g.idx()]) visit(g, map_knots(a, to_g.then(to_patch(g))));
     });
   };
 
@@ -433,7 +419,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
           chart_segments((*chart_knots)[v], out);
           continue;
         }
-        for_each_face(sc, v, [&](FaceId g, const FrameKnots& k) {
+        walk_faces(sc, v, [&](FaceId g, const FrameKnots& k) {
           const FaceRect r = face_rect(g.idx());
           const auto f = static_cast<std::uint32_t>(g.idx());
           for (int i = 0; i < 5; ++i) {
@@ -553,9 +539,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       });
       return;
     }
-    sc.walker->for_each_face(anchors[v], [&](FaceId g, const FrameMap& to_g) {
-      if (!in_domain[g.idx()]) return;
-      FrameKnots k = map_knots(anchors[v], to_g.then(to_patch(g)));
+    walk_faces(sc, v, [&](FaceId g, FrameKnots k) {
       const FaceGrid G = grid(g);
       for (double& x : k.u) x = snap_to_line(G.p, x, tol);
       for (double& x : k.v) x = snap_to_line(G.q, x, tol);

@@ -121,6 +121,10 @@ struct ExtractOptions {
   /// surface without a chart, even where there is one (there the chart's cells index the faces
   /// faster, with the same result). For tests.
   bool walk_faces = false;
+  /// Build the mesh as on a surface without a chart, even where there is one: the faces are
+  /// walked, every face's patches take the face's own frame as their axes, and there is no chart
+  /// layer (has_chart() is false). For tests of the per-element API on any surface.
+  bool face_axes = false;
 };
 
 /// Finds the knot span of a value in sorted knot lines in O(1) on average: a uniform bucket table
@@ -219,6 +223,7 @@ class BezierMesh {
   /// The same as a surface location; nullopt outside the domain.
   std::optional<SurfaceLocation> locate(Param p) const;
   /// The chart parameter of a location (exactly the box's sides at u, v = 0 and 1).
+  /// \pre has_chart()
   Param chart_param(const SurfaceLocation& l) const {
     const ParamBox& b = boxes_[l.element];
     return {(1 - l.u) * b.s0 + l.u * b.s1, (1 - l.v) * b.t0 + l.v * b.t1};

@@ -12,7 +12,8 @@
 namespace loftsman {
 
 bool NurbsPatch::is_rational() const {
-  return std::any_of(weights.begin(), weights.end(), [&](double w) { return w != weights.front(); });
+  return std::any_of(weights.begin(), weights.end(),
+                     [&](double w) { return w != weights.front(); });
 }
 
 namespace {
@@ -31,7 +32,8 @@ std::vector<double> patch_knots(const std::map<double, int>& mult, double lo, do
 // first of U's basis functions involved, and the coefficients. N[k] is refined by every knot of U
 // inside its support, to U's multiplicity; U's 4-fold patch ends then split the refined functions
 // into those entirely inside [lo, hi], which are U's own, and those outside, which are dropped.
-std::pair<int, std::vector<double>> coefficients(const std::array<double, 5>& k, const std::vector<double>& U) {
+std::pair<int, std::vector<double>> coefficients(const std::array<double, 5>& k,
+                                                 const std::vector<double>& U) {
   std::map<double, int> m;
   for (double x : k) ++m[x];
   std::map<double, int> mu;
@@ -51,7 +53,9 @@ std::pair<int, std::vector<double>> coefficients(const std::array<double, 5>& k,
           first = static_cast<int>(j);
           break;
         }
-      if (first < 0) throw InvalidModel("NURBS conversion: a blending function does not refine into the patch basis");
+      if (first < 0)
+        throw InvalidModel(
+            "NURBS conversion: a blending function does not refine into the patch basis");
     }
     out.push_back(c[i]);
   }
@@ -60,7 +64,9 @@ std::pair<int, std::vector<double>> coefficients(const std::array<double, 5>& k,
 
 }  // namespace
 
-std::vector<NurbsPatch> to_nurbs(const TSpline& ts) { return to_nurbs(ts, BezierMesh(ts)); }
+std::vector<NurbsPatch> to_nurbs(const TSpline& ts) {
+  return to_nurbs(ts, BezierMesh(ts));
+}
 
 std::vector<NurbsPatch> to_nurbs(const TSpline& ts, const BezierMesh& bm) {
   // bm exists, so ts passed require_evaluable when it was built.
@@ -88,7 +94,9 @@ std::vector<NurbsPatch> to_nurbs(const TSpline& ts, const BezierMesh& bm) {
     const auto& T = bm.t_lines();
     const std::size_t ci = S.size() - 1, cj = T.size() - 1;
     std::vector<char> used(ci * cj, 0);
-    auto inside = [&](std::size_t i, std::size_t j) { return bm.cell_element(i, j) >= 0 && !used[i + ci * j]; };
+    auto inside = [&](std::size_t i, std::size_t j) {
+      return bm.cell_element(i, j) >= 0 && !used[i + ci * j];
+    };
     for (std::size_t j = 0; j < cj; ++j)
       for (std::size_t i = 0; i < ci; ++i) {
         if (!inside(i, j)) continue;
@@ -125,14 +133,17 @@ std::vector<NurbsPatch> to_nurbs(const TSpline& ts, const BezierMesh& bm) {
       const HPoint P = ts.hpoint(VertexId(v));
       for (std::size_t j = 0; j < b.size(); ++j)
         for (std::size_t i = 0; i < a.size(); ++i)
-          hp[static_cast<std::size_t>(i0 + static_cast<int>(i)) + static_cast<std::size_t>(np.nu) * (j0 + j)] += P * (a[i] * b[j]);
+          hp[static_cast<std::size_t>(i0 + static_cast<int>(i)) +
+             static_cast<std::size_t>(np.nu) * (j0 + j)] += P * (a[i] * b[j]);
     }
     // A standard polynomial T-spline gives weights that are 1 up to the rounding of the
     // refinement sums; make them exactly 1 so that the patch is exported as polynomial.
-    const bool unit_weights = std::all_of(ts.weights().begin(), ts.weights().end(), [](double w) { return w == 1.0; });
-    const bool standard = unit_weights && std::all_of(hp.begin(), hp.end(), [](const HPoint& h) {
-      return std::abs(h.w - 1.0) <= 64 * std::numeric_limits<double>::epsilon();
-    });
+    const bool unit_weights =
+        std::all_of(ts.weights().begin(), ts.weights().end(), [](double w) { return w == 1.0; });
+    const bool standard =
+        unit_weights && std::all_of(hp.begin(), hp.end(), [](const HPoint& h) {
+          return std::abs(h.w - 1.0) <= 64 * std::numeric_limits<double>::epsilon();
+        });
     for (const HPoint& h : hp) {
       const double w = standard ? 1.0 : h.w;
       np.weights.push_back(w);

@@ -6,8 +6,8 @@
 /// The domain is cut into as few rectangles as the elements allow (one for a rectangular domain).
 /// Each rectangle becomes one NURBS patch whose knot vectors hold every knot line crossing it, each
 /// knot with the largest multiplicity any blending function has there (4 at the patch's edges), so
-/// every blending function is a combination of the patch's B-splines: N_A = sum_ij a_Ai b_Aj N_i N_j
-/// by Boehm refinement of its two knot vectors, and P^w_ij = sum_A a_Ai b_Aj P^w_A. The patch
+/// every blending function is a combination of the patch's B-splines: N_A = sum_ij a_Ai b_Aj N_i
+/// N_j by Boehm refinement of its two knot vectors, and P^w_ij = sum_A a_Ai b_Aj P^w_A. The patch
 /// evaluates to the T-spline at the same (s, t), rational where the weights (or a non-standard
 /// mesh) make it so.
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/core/parallel.h"
 #include "loftsman/core/tolerances.h"
 
 namespace loftsman {
@@ -322,47 +323,56 @@ RayReach cast_local_ray(const TMesh& mesh, const KnotData& knots, const FaceFram
 }
 
 BigVector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
-                                              const FaceFrames& frames) {
+                                            const FaceFrames& frames) {
+  // Every vertex's rays are its own: blocks of vertices run in parallel, each with its caster.
   BigVector<AnchorKnots> out(mesh.n_vertices());
-  LocalRayCaster rc(mesh, knots, frames);
-  for (std::size_t i = 0; i < mesh.n_vertices(); ++i)
-    if (!mesh.is_isolated(VertexId(i))) out[i] = anchor_knots(mesh, rc, frames, VertexId(i));
+  parallel_for(mesh.n_vertices(), [&](std::size_t begin, std::size_t end) {
+    LocalRayCaster rc(mesh, knots, frames);
+    for (std::size_t i = begin; i < end; ++i)
+      out[i] = mesh.is_isolated(VertexId(i)) ? AnchorKnots{}
+                                             : anchor_knots(mesh, rc, frames, VertexId(i));
+  });
   return out;
 }
 
 BigVector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
-                                    const BigVector<AnchorKnots>& anchors) {
+                                  const BigVector<AnchorKnots>& anchors) {
   BigVector<LocalKnots> out(mesh.n_vertices());
-  for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {
-    const VertexId v(i);
-    if (mesh.is_isolated(v)) continue;
-    const AnchorKnots& a = anchors[i];
-    if (!a.is_defined())
-      throw InvalidModel("vertex " + std::to_string(i) +
-                         " has no Rule-1 knot vectors: a ray from it meets star point " +
-                         std::to_string(a.star.idx()));
-    // Local direction k of the anchor's face runs in chart direction g0 + k.
-    const int g0 = static_cast<int>(chart.dir(mesh.halfedge(a.face)));
-    const Param p = chart.param(v);
-    auto ray = [&](Dir g) { return a.reach(turn(static_cast<int>(g), -g0)); };
-    const auto sp = ray(Dir::kPlusS), sm = ray(Dir::kMinusS), tp = ray(Dir::kPlusT),
-               tm = ray(Dir::kMinusT);
-    LocalKnots& k = out[i];
-    k.s = {p.s - sm[1], p.s - sm[0], p.s, p.s + sp[0], p.s + sp[1]};
-    k.t = {p.t - tm[1], p.t - tm[0], p.t, p.t + tp[0], p.t + tp[1]};
-    // The anchor is on a line; its knots are near it along the lines.
-    const std::size_t hs = chart.line_index(p.s, Dir::kPlusS),
-                      ht = chart.line_index(p.t, Dir::kPlusT);
-    for (int i : {0, 1, 3, 4}) {  // the middle knots are the anchor's own, exact lines
-      k.s[i] = chart.snap(k.s[i], Dir::kPlusS, hs);
-      k.t[i] = chart.snap(k.t[i], Dir::kPlusT, ht);
+  parallel_for(mesh.n_vertices(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const VertexId v(i);
+      if (mesh.is_isolated(v)) {
+        out[i] = LocalKnots{};
+        continue;
+      }
+      const AnchorKnots& a = anchors[i];
+      if (!a.is_defined())
+        throw InvalidModel("vertex " + std::to_string(i) +
+                           " has no Rule-1 knot vectors: a ray from it meets star point " +
+                           std::to_string(a.star.idx()));
+      // Local direction k of the anchor's face runs in chart direction g0 + k.
+      const int g0 = static_cast<int>(chart.dir(mesh.halfedge(a.face)));
+      const Param p = chart.param(v);
+      auto ray = [&](Dir g) { return a.reach(turn(static_cast<int>(g), -g0)); };
+      const auto sp = ray(Dir::kPlusS), sm = ray(Dir::kMinusS), tp = ray(Dir::kPlusT),
+                 tm = ray(Dir::kMinusT);
+      LocalKnots& k = out[i];
+      k.s = {p.s - sm[1], p.s - sm[0], p.s, p.s + sp[0], p.s + sp[1]};
+      k.t = {p.t - tm[1], p.t - tm[0], p.t, p.t + tp[0], p.t + tp[1]};
+      // The anchor is on a line; its knots are near it along the lines.
+      const std::size_t hs = chart.line_index(p.s, Dir::kPlusS),
+                        ht = chart.line_index(p.t, Dir::kPlusT);
+      for (int i : {0, 1, 3, 4}) {  // the middle knots are the anchor's own, exact lines
+        k.s[i] = chart.snap(k.s[i], Dir::kPlusS, hs);
+        k.t[i] = chart.snap(k.t[i], Dir::kPlusT, ht);
+      }
     }
-  }
+  });
   return out;
 }
 
 BigVector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
-                                            const Parameterization& p) {
+                                          const Parameterization& p) {
   const FaceFramesResult fr = compute_face_frames(mesh, knots);
   if (!fr.ok) throw InvalidModel(fr.problems.front().message);
   return chart_knots(mesh, p, compute_anchor_knots(mesh, knots, fr.frames));
