@@ -372,11 +372,28 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // does not depend on their order). Through the chart's cells: a knot line crosses a face where
   // the cells on both sides of it (or, off the chart's lines, the cell it runs through) are the
   // face's, row by row of the support.
+  // Per chart line, the number of cells' sides along it inside a face: most lines run along
+  // T-mesh edges all the way, and a knot on one of them crosses no face.
+  std::vector<std::uint32_t> s_inside, t_inside;
+  if (!walk) {
+    s_inside.assign(ci + 1, 0);
+    t_inside.assign(cj + 1, 0);
+    for (std::size_t j = 0; j < cj; ++j)
+      for (std::size_t i = 1; i < ci; ++i) {
+        const std::uint32_t g = cell_face[i + ci * j];
+        s_inside[i] += g != UINT32_MAX && g == cell_face[i - 1 + ci * j];
+      }
+    for (std::size_t j = 1; j < cj; ++j)
+      for (std::size_t i = 0; i < ci; ++i) {
+        const std::uint32_t g = cell_face[i + ci * j];
+        t_inside[j] += g != UINT32_MAX && g == cell_face[i + ci * (j - 1)];
+      }
+  }
   auto chart_segments = [&](const LocalKnots& k, std::vector<Segment>& out) {
     auto lines = [&](const std::array<double, 5>& along, const std::array<double, 5>& across,
                      const SpanLocator& at, const SpanLocator& rows_at,
                      const std::vector<double>& lines, const std::vector<double>& rows,
-                     std::uint32_t axis) {
+                     const std::vector<std::uint32_t>& inside, std::uint32_t axis) {
       const std::size_t n = lines.size() - 1, n_rows = rows.size() - 1;
       auto face = [&](std::size_t i, std::size_t j) {
         return axis == 0 ? cell_face[i + ci * j] : cell_face[j + ci * i];
@@ -385,6 +402,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
         if (a > 0 && along[a] == along[a - 1]) continue;
         const double x = along[a];
         const int i = at.index(x);
+        if (i >= 0 && inside[static_cast<std::size_t>(i)] == 0) continue;
         const int c = i >= 0 ? i : at.span(x);
         if (i >= 0 ? (i == 0 || static_cast<std::size_t>(i) >= n)
                    : (x <= lines[static_cast<std::size_t>(c)] ||
@@ -404,8 +422,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
         }
       }
     };
-    lines(k.s, k.t, s_locate_, t_locate_, s_lines_, t_lines_, 0);
-    lines(k.t, k.s, t_locate_, s_locate_, t_lines_, s_lines_, 1);
+    lines(k.s, k.t, s_locate_, t_locate_, s_lines_, t_lines_, s_inside, 0);
+    lines(k.t, k.s, t_locate_, s_locate_, t_lines_, s_lines_, t_inside, 1);
   };
   std::vector<std::vector<Segment>> parts;
   {
