@@ -15,10 +15,10 @@
 /// lines of the functions whose supports reach it (found by walking the faces, support_walk.h),
 /// with no global chart; neighbours across element sides come from the face's cells and, across
 /// face sides, from the T-mesh's edges and their frame transitions. Each element stores its
-/// operator in one of two
-/// forms, chosen per element: the pair of 1-D Bernstein rows of each function (a tensor-product
-/// function restricted to a rectangle, the usual case and 8 numbers a term), or a dense 16-entry
-/// row (what the star-point layer produces, where the functions are not products). A surface
+/// operator in one of two forms, chosen per element: the pair of 1-D Bernstein rows of each
+/// function (a tensor-product function restricted to a rectangle, the usual case and 8 numbers a
+/// term), or a dense 16-entry row (what the star-point layer produces, where the functions are not
+/// products). A surface
 /// location is (element, u, v) with (u, v) in [0, 1]^2 of the element's patch (SurfaceLocation);
 /// the global (s, t) chart is a thin layer on top where one exists (find, locate, box); there a
 /// patch's u axis runs along the chart's +s. Elements are numbered face by face.
@@ -201,8 +201,8 @@ class BezierMesh {
   bool has_chart() const { return has_chart_; }
   OperatorKind operator_kind(std::size_t e) const;
   /// The elements beyond side k of element e (SideNeighbour), in order along the side; gaps are
-  /// where the side is on the boundary of the domain. Found on request (a few cells' work), not
-  /// stored: most users ask only at boundaries.
+  /// where the side is on the boundary of the domain. Found on request from the face's cells and
+  /// the faces across its sides (a few cells' work), not stored.
   std::vector<SideNeighbour> neighbours(std::size_t e, int k) const;
   /// True if side k of element e lies on the boundary of the surface's domain: no neighbour
   /// covers its middle.
