@@ -232,19 +232,12 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // [u_3, u_n] of an unclamped NURBS). Each face's patch axes: its frame turned so that u runs
   // along the chart's +s and shifted to its corner's chart (s, t) where there is a chart, else
   // its frame itself.
-  const KnotData& kd = ts.knots();
   std::vector<char> in_domain(nf, 0);
   face_u_dir_.assign(nf, 0);
   face_origin_.assign(nf, FaceUV{});
   for (std::size_t f = 0; f < nf; ++f) {
     const auto& size = frames.size[f];
-    bool in = size[0] > 0 && size[1] > 0;
-    m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
-      const EdgeId e = TMesh::edge(h);
-      if (m.is_boundary(TMesh::opposite(h)) && (kd.phantom(e)[0] != 0 || kd.phantom(e)[1] != 0))
-        in = false;
-    });
-    in_domain[f] = in ? 1 : 0;
+    in_domain[f] = size[0] > 0 && size[1] > 0 && !has_floating_side(m, ts.knots(), FaceId(f));
     if (has_chart_) {
       const Parameterization& par = chart.param;
       face_u_dir_[f] =
@@ -317,6 +310,8 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   std::vector<std::uint32_t> cell_face;
   if (has_chart_) {
     const Parameterization& par = chart.param;
+    if (par.s_lines.size() < 2 || par.t_lines.size() < 2)
+      throw InvalidModel("the surface has no face of positive area in parameter space");
     s_lines_ = par.s_lines;
     t_lines_ = par.t_lines;
     s_locate_ = SpanLocator(s_lines_);
@@ -349,12 +344,16 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     std::optional<SupportWalker> walker;
     std::vector<std::uint32_t> stamp;  // the vertex that last met each element
   };
+  auto scratch = [&] {
+    Scratch sc;
+    if (walk) sc.walker.emplace(m, frames);
+    return sc;
+  };
   auto in_blocks = [&](auto&& block) {
     parallel_for(
         anchors.size(),
         [&](std::size_t begin, std::size_t end) {
-          Scratch sc;
-          if (walk) sc.walker.emplace(m, frames);
+          Scratch sc = scratch();
           block(sc, begin, end);
         },
         2048);
@@ -571,12 +570,6 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
         }
     });
   };
-  auto scratch = [&] {
-    Scratch sc;
-    if (walk) sc.walker.emplace(m, frames);
-    return sc;
-  };
-
   // After an edit: an element can keep its operator and patch when the previous mesh has the same
   // box and no function that the edit changed (knots, control point, weight, added or removed) is
   // nonzero on it, before or after. Vertex ids are stable across edits. (Matched through the

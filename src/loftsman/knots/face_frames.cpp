@@ -9,6 +9,17 @@
 
 namespace loftsman {
 
+bool has_floating_side(const TMesh& mesh, const KnotData& knots, FaceId f) {
+  bool floating = false;
+  mesh.for_each_face_halfedge(f, [&](HalfedgeId h) {
+    const EdgeId e = TMesh::edge(h);
+    if (mesh.is_boundary(TMesh::opposite(h)) &&
+        (knots.phantom(e)[0] != 0 || knots.phantom(e)[1] != 0))
+      floating = true;
+  });
+  return floating;
+}
+
 FaceFramesResult compute_face_frames(const TMesh& mesh, const KnotData& knots) {
   FaceFramesResult r;
   FaceFrames& fr = r.frames;

@@ -59,6 +59,11 @@ struct FaceFramesResult {
 /// sides do not sum equal (Rule 1, S03 section 4) or an interval is not a finite number >= 0.
 FaceFramesResult compute_face_frames(const TMesh& mesh, const KnotData& knots);
 
+/// True if a side of face f lies on a boundary edge with nonzero phantom intervals (a floating
+/// boundary): fewer than a full set of blending functions overlap there, as outside [u_3, u_n] of
+/// an unclamped NURBS, so the face is not part of the surface's domain.
+bool has_floating_side(const TMesh& mesh, const KnotData& knots, FaceId f);
+
 /// The coordinate of a frame position along the axis of direction d (u for 0 and 2, v for 1 and 3).
 constexpr double along_axis(const FaceUV& p, LocalDir d) {
   return d % 2 == 0 ? p.u : p.v;

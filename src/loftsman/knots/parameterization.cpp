@@ -7,6 +7,7 @@
 #include <string>
 
 #include "loftsman/core/tolerances.h"
+#include "loftsman/knots/face_frames.h"
 
 namespace loftsman {
 namespace {
@@ -220,13 +221,7 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
   p.face_in_domain.assign(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) {
     const ParamBox& b = p.face_box[f];
-    bool in = b.width() > 0 && b.height() > 0;
-    mesh.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
-      const EdgeId e = TMesh::edge(h);
-      if (mesh.is_boundary(TMesh::opposite(h)) &&
-          (knots.phantom(e)[0] != 0 || knots.phantom(e)[1] != 0))
-        in = false;
-    });
+    const bool in = b.width() > 0 && b.height() > 0 && !has_floating_side(mesh, knots, FaceId(f));
     p.face_in_domain[f] = in ? 1 : 0;
     if (!in) continue;
     p.domain = p.domain.s0 > p.domain.s1
