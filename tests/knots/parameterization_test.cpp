@@ -110,6 +110,49 @@ TEST(ParamCoordinates, VerticesSitOnTheirIndexLines) {
   }
 }
 
+TEST(ParamCoordinates, ALargeMeshGetsOneValuePerIndexLine) {
+  // Big enough for the parallel paths (the chart beside the frames, the two axes snapped at
+  // once): 130 x 130 lines, every fourth s-line stopping at mid-height (T-junctions), with every
+  // third interval off by a few units in the last place, as intervals read from a file are, so
+  // that the sums reaching one line along different paths differ.
+  const int n = 130;
+  IndexLines l;
+  for (int i = 0; i < n; ++i) {
+    l.s_knots.push_back(0.1 * i);
+    l.t_knots.push_back(0.3 * i / 7 + 7);
+  }
+  for (int i = 0; i < n; ++i) {
+    const bool stop = i > 2 && i < n - 3 && i % 4 == 0;
+    l.s_lines.push_back({i, 0, stop ? n / 2 : n - 1});
+    l.t_lines.push_back({i, 0, n - 1});
+  }
+  Drawn d;
+  d.lines = l;
+  d.list = face_list_from_index_lines(l, &d.ij);
+  for (std::size_t k = 0; k < d.list.intervals.size(); k += 3)
+    d.list.intervals[k].value *= 1 + 4e-16 * static_cast<double>(k % 5);
+  d.list.origin = {VertexId(0u), {l.s_knots[d.ij[0][0]], l.t_knots[d.ij[0][1]]}};
+  d.ts = tspline_from_face_list(d.list);
+  ASSERT_GT(d.ij.size(), std::size_t{8192});
+  const Parameterization& p = d.ts.parameterization();
+  ASSERT_EQ(p.s_lines.size(), std::size_t{n});
+  ASSERT_EQ(p.t_lines.size(), std::size_t{n});
+  for (std::size_t v = 0; v < d.ij.size(); ++v) {
+    const auto [i, j] = d.ij[v];
+    EXPECT_EQ(p.param(VertexId(v)).s, p.s_lines[i]) << "vertex " << v;
+    EXPECT_EQ(p.param(VertexId(v)).t, p.t_lines[j]) << "vertex " << v;
+    EXPECT_NEAR(p.param(VertexId(v)).s, l.s_knots[i], 1e-12);
+    EXPECT_NEAR(p.param(VertexId(v)).t, l.t_knots[j], 1e-12);
+  }
+  const TMesh& m = d.ts.mesh();
+  for (std::size_t f = 0; f < m.n_faces(); ++f) {
+    const auto c = m.corners(FaceId(f));
+    EXPECT_EQ(p.face_box[f],
+              (ParamBox{p.param(c[0]).s, p.param(c[1]).s, p.param(c[0]).t, p.param(c[3]).t}))
+        << "face " << f;
+  }
+  EXPECT_EQ(d.ts.local_knots().size(), d.ij.size());
+}
 TEST(ParamCoordinates, FaceBoxesAreTheRectanglesOfTheirCorners) {
   const Drawn d = draw(testing::zero_interval_rows());
   const TMesh& m = d.ts.mesh();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <exception>
+#include <future>
 #include <thread>
 #include <vector>
 
@@ -40,6 +41,14 @@ void parallel_for(std::size_t n, F&& f, std::size_t min_block = 4096) {
   for (auto& t : threads) t.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+/// Runs f on a second thread when the work (n items) is big enough to pay for one, as
+/// parallel_for decides; otherwise f runs on the caller, in the returned future's get().
+template <class F>
+auto async_if_big(std::size_t n, F&& f, std::size_t min_items = 4096) {
+  return std::async(n >= min_items ? std::launch::async : std::launch::deferred,
+                    std::forward<F>(f));
 }
 
 }  // namespace loftsman

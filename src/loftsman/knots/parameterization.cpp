@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <string>
 
+#include "loftsman/core/parallel.h"
 #include "loftsman/core/tolerances.h"
 #include "loftsman/knots/face_frames.h"
 
@@ -18,22 +18,18 @@ std::string vname(VertexId v) {
 
 // Merges values that agree to `tol` into one (the smallest of the run), so that knot lines reached
 // along different paths compare equal exactly, and returns the distinct values in order. Intervals
-// below tol are rejected by validate().
-std::vector<double> snap(std::vector<double>& values, double tol) {
-  std::vector<std::size_t> order(values.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return values[a] < values[b]; });
-  double run_start = 0, last = 0;
+// below tol are rejected by validate(). A value belongs to the run of the last line at or below it
+// (runs are chains of gaps <= tol, and the next run starts more than tol above the last value).
+std::vector<double> snap(BigVector<double>& values, double tol) {
+  BigVector<double> sorted(values);
+  std::sort(sorted.begin(), sorted.end());
   std::vector<double> lines;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    double& v = values[order[k]];
-    if (k == 0 || v - last > tol) {
-      run_start = v;
-      lines.push_back(v);
-    }
-    last = v;
-    v = run_start;
-  }
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+    if (k == 0 || sorted[k] - sorted[k - 1] > tol) lines.push_back(sorted[k]);
+  parallel_for(values.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      values[i] = *(std::upper_bound(lines.begin(), lines.end(), values[i]) - 1);
+  });
   return lines;
 }
 
@@ -54,27 +50,17 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
     problem("the surface has no faces");
     return r;
   }
-  if (mesh.n_components() != 1) {
-    r.problems.push_back({ViolationKind::kDisconnected,
-                          Severity::kError,
-                          "the surface has " + std::to_string(mesh.n_components()) +
-                              " separate pieces; store each piece as its own surface",
-                          {},
-                          {},
-                          {}});
-    return r;
-  }
-
   // Directions: face 0's side 0 runs in +s; propagate across edges (opposite halfedges run in
   // opposite directions). A conflict means no global parameterization (star point, twisted mesh).
   const std::size_t nf = mesh.n_faces();
-  std::vector<int> base(nf, -1);  // direction of side 0 of each face
+  BigVector<int> base(nf, -1);  // direction of side 0 of each face
   base[0] = 0;
-  std::deque<FaceId> queue{FaceId(0u)};
+  BigVector<FaceId> queue;  // breadth-first: every face enters once, so no pops are needed
+  queue.reserve(nf);
+  queue.push_back(FaceId(0u));
   bool conflict = false;
-  while (!queue.empty()) {
-    FaceId f = queue.front();
-    queue.pop_front();
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const FaceId f = queue[head];
     mesh.for_each_face_halfedge(f, [&](HalfedgeId h) {
       HalfedgeId o = TMesh::opposite(h);
       FaceId g = mesh.face(o);
@@ -94,6 +80,17 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
                 {mesh.from_vertex(h), mesh.to_vertex(h)}, {f, g});
       }
     });
+  }
+  if (queue.size() != nf) {
+    // Faces the walk from face 0 never reached: the mesh is in pieces, which comes first.
+    r.problems.assign(1, Violation{ViolationKind::kDisconnected,
+                                   Severity::kError,
+                                   "the surface has " + std::to_string(mesh.n_components()) +
+                                       " separate pieces; store each piece as its own surface",
+                                   {},
+                                   {},
+                                   {}});
+    return r;
   }
   if (conflict) return r;
 
@@ -138,15 +135,16 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
     return r;
   }
   const std::size_t nv = mesh.n_vertices();
-  std::vector<double> s(nv, 0.0), t(nv, 0.0);
-  std::vector<char> seen(nv, 0);
-  std::deque<VertexId> vq{knots.origin.vertex};
+  BigVector<double> s(nv, 0.0), t(nv, 0.0);
+  BigVector<char> seen(nv, 0);
+  BigVector<VertexId> vq;
+  vq.reserve(nv);
+  vq.push_back(knots.origin.vertex);
   s[knots.origin.vertex.idx()] = knots.origin.value.s;
   t[knots.origin.vertex.idx()] = knots.origin.value.t;
   seen[knots.origin.vertex.idx()] = 1;
-  while (!vq.empty()) {
-    VertexId v = vq.front();
-    vq.pop_front();
+  for (std::size_t head = 0; head < vq.size(); ++head) {
+    const VertexId v = vq[head];
     mesh.for_each_outgoing(v, [&](HalfedgeId h) {
       VertexId w = mesh.to_vertex(h);
       if (seen[w.idx()]) return;
@@ -158,12 +156,16 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
       vq.push_back(w);
     });
   }
-  auto range = [](const std::vector<double>& x) {
+  auto range = [](const BigVector<double>& x) {
     auto [lo, hi] = std::minmax_element(x.begin(), x.end());
     return std::max(*hi - *lo, 1.0);
   };
-  p.s_lines = snap(s, tol::kKnotRelative * range(s));
-  p.t_lines = snap(t, tol::kKnotRelative * range(t));
+  {
+    // The two axes are independent: t on a second thread.
+    auto t_lines = async_if_big(nv, [&] { return snap(t, tol::kKnotRelative * range(t)); });
+    p.s_lines = snap(s, tol::kKnotRelative * range(s));
+    p.t_lines = t_lines.get();
+  }
 
   // Every edge must agree with its endpoints' coordinates (Rule 1 around every cycle).
   const double tol_s = 1e3 * tol::kKnotRelative * range(s),
@@ -195,7 +197,7 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
   for (std::size_t i = 0; i < nv; ++i) p.vertex_param[i] = {s[i], t[i]};
   // Knot values summed from an anchor round relative to their own size, which on a chart far from
   // its origin (knots near 1e4 spanning 1.5) is more than the knot tolerance of the span.
-  auto magnitude = [](const std::vector<double>& x) {
+  auto magnitude = [](const BigVector<double>& x) {
     auto [lo, hi] = std::minmax_element(x.begin(), x.end());
     return std::max(std::abs(*lo), std::abs(*hi));
   };
@@ -206,18 +208,16 @@ ParameterizationResult compute_parameterization(const TMesh& mesh, const KnotDat
 
   p.bounds = {*std::min_element(s.begin(), s.end()), *std::max_element(s.begin(), s.end()),
               *std::min_element(t.begin(), t.end()), *std::max_element(t.begin(), t.end())};
+  // A face's box from its corners 0 and 2, which are opposite (the sides run straight).
   p.face_box.resize(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    auto c = mesh.corners(FaceId(f));
-    ParamBox b{s[c[0].idx()], s[c[0].idx()], t[c[0].idx()], t[c[0].idx()]};
-    for (VertexId v : c) {
-      b.s0 = std::min(b.s0, s[v.idx()]);
-      b.s1 = std::max(b.s1, s[v.idx()]);
-      b.t0 = std::min(b.t0, t[v.idx()]);
-      b.t1 = std::max(b.t1, t[v.idx()]);
+  parallel_for(nf, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t f = begin; f < end; ++f) {
+      const auto c = mesh.corners(FaceId(f));
+      const std::size_t a = c[0].idx(), b = c[2].idx();
+      p.face_box[f] = {std::min(s[a], s[b]), std::max(s[a], s[b]), std::min(t[a], t[b]),
+                       std::max(t[a], t[b])};
     }
-    p.face_box[f] = b;
-  }
+  });
   p.face_in_domain.assign(nf, 0);
   for (std::size_t f = 0; f < nf; ++f) {
     const ParamBox& b = p.face_box[f];

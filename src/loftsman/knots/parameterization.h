@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "loftsman/core/huge_page_allocator.h"
 #include "loftsman/core/types.h"
 #include "loftsman/knots/knot_data.h"
 #include "loftsman/knots/violation.h"
@@ -35,14 +36,14 @@ enum class DomainSide : std::uint8_t { kSMin, kSMax, kTMin, kTMax };
 const char* to_string(DomainSide side);  ///< "s_min", "s_max", "t_min", "t_max"
 
 struct Parameterization {
-  std::vector<Dir> halfedge_dir;    ///< per halfedge
-  std::vector<Param> vertex_param;  ///< per vertex
-  std::vector<ParamBox> face_box;   ///< per face: the rectangle spanned by its corners
+  BigVector<Dir> halfedge_dir;    ///< per halfedge
+  BigVector<Param> vertex_param;  ///< per vertex
+  BigVector<ParamBox> face_box;   ///< per face: the rectangle spanned by its corners
   /// Per face: part of the surface's domain. A face is not when it has zero area, or when it lies
   /// on a floating boundary (a side on a boundary edge with nonzero phantom intervals): there
   /// fewer than a full set of blending functions overlap, as outside [u_3, u_n] of an unclamped
   /// NURBS, which the T-spline then reproduces exactly on the NURBS's own domain.
-  std::vector<char> face_in_domain;
+  BigVector<char> face_in_domain;
   ParamBox bounds;  ///< of all vertices
   /// The surface's parameter domain: the rectangle spanned by the faces in the domain
   /// (face_in_domain). For a NURBS this is the standard [u_3, u_(n+1)] x [v_3, v_(m+1)] that the

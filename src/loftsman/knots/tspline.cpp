@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/core/parallel.h"
 
 namespace loftsman {
 
@@ -65,6 +66,9 @@ const TSpline::Derived& TSpline::derived() const {
   std::lock_guard lock(mutex_);
   if (!derived_) {
     auto d = std::make_shared<Derived>();
+    // The chart does not depend on the frames: it is formed on a second thread meanwhile.
+    auto param = async_if_big(mesh_.n_vertices(),
+                              [this] { return compute_parameterization(mesh_, knots_); });
     d->frames = compute_face_frames(mesh_, knots_);
     if (d->frames.ok) {
       try {
@@ -73,7 +77,7 @@ const TSpline::Derived& TSpline::derived() const {
         d->anchors_error = e.what();
       }
     }
-    d->param = compute_parameterization(mesh_, knots_);
+    d->param = param.get();
     if (d->param.ok) {
       if (!d->frames.ok)
         d->knots_error = d->frames.problems.front().message;

@@ -26,7 +26,7 @@ std::uint64_t TopologyEdit::key(VertexId a, VertexId b) {
 }
 
 TopologyEdit::TopologyEdit(const TSpline& ts)
-    : params_(ts.parameterization().vertex_param),
+    : params_(ts.parameterization().vertex_param.begin(), ts.parameterization().vertex_param.end()),
       points_(ts.points()),
       weights_(ts.weights()),
       removed_(ts.n_control_points(), 0),

@@ -253,21 +253,22 @@ std::vector<HalfedgeId> TMesh::side(FaceId f, int k) const {
 
 int TMesh::n_components() const {
   std::vector<int> comp(n_faces(), -1);
+  std::vector<FaceId> stack;
   int n = 0;
   for (std::size_t f0 = 0; f0 < n_faces(); ++f0) {
     if (comp[f0] >= 0) continue;
-    std::vector<FaceId> stack{FaceId(f0)};
+    stack.assign(1, FaceId(f0));
     comp[f0] = n;
     while (!stack.empty()) {
       FaceId f = stack.back();
       stack.pop_back();
-      for (HalfedgeId h : face_halfedges(f)) {
+      for_each_face_halfedge(f, [&](HalfedgeId h) {
         FaceId g = face(opposite(h));
         if (g.is_valid() && comp[g.idx()] < 0) {
           comp[g.idx()] = n;
           stack.push_back(g);
         }
-      }
+      });
     }
     ++n;
   }
