@@ -14,6 +14,8 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "loftsman/basis/bernstein.h"
@@ -196,7 +198,6 @@ class Region {
           StarElement e{
               f,
               {0, net.ts.face_frames().extent(f, 0), 0, net.ts.face_frames().extent(f, 1)},
-              0,
               {},
               {}};
           for (int c = 0; c < cols.size(); ++c) {
@@ -237,50 +238,36 @@ class Region {
     const double w = net_.e[static_cast<std::size_t>(k)][static_cast<std::size_t>(a)],
                  h = net_.e[static_cast<std::size_t>((k + 1) % net_.n)]
                            [static_cast<std::size_t>(b)];
-    const double x = (A - a) * w, y = (B - b) * h, xn = x + dA * w, yn = y + dB * h;
+    // Where (A, B) and the nudged point lie in the face's frame, turned by r quarter turns from
+    // the sector's axes (r = 1: its u axis runs along +B, its v axis along -A).
+    const int r = net_.turn[f.idx()];
+    auto frame = [&](double fa, double fb) -> std::array<double, 2> {
+      switch (r) {
+        case 1:
+          return {fb * h, (1 - fa) * w};
+        case 2:
+          return {(1 - fa) * w, (1 - fb) * h};
+        case 3:
+          return {(1 - fb) * h, fa * w};
+        default:
+          return {fa * w, fb * h};
+      }
+    };
+    const auto [x, y] = frame(A - a, B - b);
+    const auto [xn, yn] = frame(A + dA - a, B + dB - b);
     for (const auto* list : {&elements_, &beyond_})
       for (const StarElement& e : *list) {
         if (e.face != f || xn < e.local.u0 || xn > e.local.u1 || yn < e.local.v0 || yn > e.local.v1)
           continue;
-        // Patch coordinates and the scale of its axes in the face frame.
+        // The patch's axes are the face frame's; derivatives in knot length along A and B.
         const double lx = e.local.u1 - e.local.u0, ly = e.local.v1 - e.local.v0;
-        const double fx = (x - e.local.u0) / lx, fy = (y - e.local.v0) / ly;
-        double u = fx, v = fy;
-        // d/dx, d/dy of the face frame from d/du, d/dv of the patch
-        const Jet j0 = [&] {
-          switch (e.u_dir) {
-            case 1:
-              u = fy, v = 1 - fx;
-              break;
-            case 2:
-              u = 1 - fx, v = 1 - fy;
-              break;
-            case 3:
-              u = 1 - fy, v = fx;
-              break;
-            default:
-              break;
-          }
-          return eval(points(e), u, v);
-        }();
-        Jet j = j0;
-        const double su = e.u_dir % 2 == 0 ? lx : ly, sv = e.u_dir % 2 == 0 ? ly : lx;
-        Eigen::Vector3d pu = j0.du / su, pv = j0.dv / sv, puu = j0.duu / (su * su),
-                        pvv = j0.dvv / (sv * sv);
-        switch (e.u_dir) {
-          case 0:
-            j.du = pu, j.dv = pv, j.duu = puu, j.dvv = pvv;
-            break;
-          case 1:
-            j.du = -pv, j.dv = pu, j.duu = pvv, j.dvv = puu;
-            break;
-          case 2:
-            j.du = -pu, j.dv = -pv, j.duu = puu, j.dvv = pvv;
-            break;
-          default:
-            j.du = pv, j.dv = -pu, j.duu = pvv, j.dvv = puu;
-            break;
-        }
+        const Jet p = eval(points(e), (x - e.local.u0) / lx, (y - e.local.v0) / ly);
+        const Eigen::Vector3d sx = p.du / lx, sy = p.dv / ly, sxx = p.duu / (lx * lx),
+                              syy = p.dvv / (ly * ly);
+        Jet j{p.p, sx, sy, sxx, syy};
+        if (r == 1) j = {p.p, -sy, sx, syy, sxx};
+        if (r == 2) j = {p.p, -sx, -sy, sxx, syy};
+        if (r == 3) j = {p.p, sy, -sx, syy, sxx};
         return j;
       }
     ADD_FAILURE() << "no element at sector " << k << " (" << A << ", " << B << ")";
@@ -307,10 +294,16 @@ double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-class StarRegionOnValence : public ::testing::TestWithParam<int> {};
+// Valence, and whether the faces' frames are turned at random against the sectors' axes.
+class StarRegionOnValence : public ::testing::TestWithParam<std::tuple<int, bool>> {
+ protected:
+  static testing::StarNet net() {
+    return testing::make_star_net(std::get<0>(GetParam()), std::get<1>(GetParam()));
+  }
+};
 
 TEST_P(StarRegionOnValence, HasFourPiecesPerSectorAndOnePerOuterFace) {
-  const testing::StarNet net = testing::make_star_net(GetParam());
+  const testing::StarNet net = this->net();
   const Region r(net);
   EXPECT_EQ(r.region().ring1.size(), static_cast<std::size_t>(net.n));
   EXPECT_EQ(r.region().ring2.size(), static_cast<std::size_t>(3 * net.n));
@@ -318,7 +311,7 @@ TEST_P(StarRegionOnValence, HasFourPiecesPerSectorAndOnePerOuterFace) {
 }
 
 TEST_P(StarRegionOnValence, RowsArePartitionOfUnityAndAffineInvariant) {
-  const testing::StarNet net = testing::make_star_net(GetParam());
+  const testing::StarNet net = this->net();
   const Region r(net);
   Eigen::Matrix3d a;
   a << 1.3, -0.4, 0.2, 0.5, 0.9, -0.7, 0.1, 0.3, 1.6;
@@ -340,7 +333,7 @@ TEST_P(StarRegionOnValence, RowsArePartitionOfUnityAndAffineInvariant) {
 }
 
 TEST_P(StarRegionOnValence, NormalsAreContinuousAcrossEveryEdgeOfTheRegion) {
-  const testing::StarNet net = testing::make_star_net(GetParam());
+  const testing::StarNet net = this->net();
   const Region r(net);
   constexpr int kPoints = 50;
   constexpr double kNudge = 1e-9;
@@ -370,17 +363,35 @@ TEST_P(StarRegionOnValence, NormalsAreContinuousAcrossEveryEdgeOfTheRegion) {
 }
 
 TEST_P(StarRegionOnValence, OneTangentPlaneAtTheStarPoint) {
-  const testing::StarNet net = testing::make_star_net(GetParam());
+  const testing::StarNet net = this->net();
   const Region r(net);
+  // Bezier point (a, b) of a 1-ring piece counted from the star point's corner c of the face.
+  auto index = [](int c, int a, int b) {
+    const int i = c == 0 ? a : c == 1 ? 3 - b : c == 2 ? 3 - a : b;
+    const int j = c == 0 ? b : c == 1 ? a : c == 2 ? 3 - b : 3 - a;
+    return static_cast<std::size_t>(i + 4 * j);
+  };
+  auto corner = [&](int k) { return (4 - net.turn[net.face.at({k, 0, 0}).idx()]) % 4; };
+  // Sector k's central piece: the first of the four elements of its 1-ring face.
+  auto central = [&](int k) {
+    const auto& ring1 = r.region().ring1;
+    const auto m = std::find(ring1.begin(), ring1.end(), net.face.at({k, 0, 0})) - ring1.begin();
+    return r.points(r.elements()[static_cast<std::size_t>(4 * m)]);
+  };
   // The plane the projection puts b20, b21, b12, b02 in, from sector 0's central piece.
-  const auto c0 = r.points(r.elements().front());
-  const Eigen::Vector3d plane = (c0[2] - c0[0]).cross(c0[8] - c0[0]).normalized();
+  const auto c0 = central(0);
+  const int s0 = corner(0);
+  const Eigen::Vector3d plane = (c0[index(s0, 2, 0)] - c0[index(s0, 0, 0)])
+                                    .cross(c0[index(s0, 0, 2)] - c0[index(s0, 0, 0)])
+                                    .normalized();
   for (int k = 0; k < net.n; ++k) {
-    const auto c = r.points(r.elements()[static_cast<std::size_t>(4 * k)]);
-    for (int i : {1, 4, 5})
-      EXPECT_LT((c[static_cast<std::size_t>(i)] - c[0]).norm(), 1e-14);  // collapsed
-    for (int i : {2, 6, 9, 8})
-      EXPECT_LT(std::abs(plane.dot(c[static_cast<std::size_t>(i)] - c[0])), 1e-13);
+    const auto c = central(k);
+    const int sk = corner(k);
+    const Eigen::Vector3d centre = c[index(sk, 0, 0)];
+    for (auto [a, b] : {std::pair{1, 0}, {0, 1}, {1, 1}})  // collapsed onto the star point
+      EXPECT_LT((c[index(sk, a, b)] - centre).norm(), 1e-14);
+    for (auto [a, b] : {std::pair{2, 0}, {2, 1}, {1, 2}, {0, 2}})
+      EXPECT_LT(std::abs(plane.dot(c[index(sk, a, b)] - centre)), 1e-13);
     double previous = 1;
     for (double eps : {1e-2, 1e-3, 1e-4, 1e-5}) {
       double worst = 0;
@@ -396,7 +407,7 @@ TEST_P(StarRegionOnValence, OneTangentPlaneAtTheStarPoint) {
 }
 
 TEST_P(StarRegionOnValence, SecondDerivativesAreContinuousAcrossTheRim) {
-  const testing::StarNet net = testing::make_star_net(GetParam());
+  const testing::StarNet net = this->net();
   const Region r(net);
   constexpr double kNudge = 1e-9;
   double worst = 0;
@@ -419,7 +430,8 @@ TEST_P(StarRegionOnValence, SecondDerivativesAreContinuousAcrossTheRim) {
   EXPECT_LT(worst, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(Valences, StarRegionOnValence, ::testing::Values(3, 5, 6));
+INSTANTIATE_TEST_SUITE_P(Valences, StarRegionOnValence,
+                         ::testing::Combine(::testing::Values(3, 5, 6), ::testing::Bool()));
 
 }  // namespace
 }  // namespace loftsman

@@ -1,11 +1,14 @@
 #pragma once
 // A T-mesh with one interior star point of valence n: n sectors of N x N quads around vertex 0.
 // Sector k is the grid (a, b) in [0, N]^2 between spoke k (its +a axis) and spoke k + 1 (its +b
-// axis); its face (a, b) has corner 0 at (a, b) and side 0 along +a. Spoke k carries the knot
+// axis); its face (a, b) has corner 0 at (a, b) and side 0 along +a, or, with turned frames, its
+// corner 0 turn[face] corners on counter-clockwise (so its frame is turned by that many quarter
+// turns). Spoke k carries the knot
 // intervals e[k][0..N-1] outward, so sector k's a-intervals are spoke k's and its b-intervals
 // spoke k + 1's. The intervals next to the star point are 1 (the star-point rules need them
 // equal); the rest vary. Points lie on a wavy surface over a regular n-gon layout, jittered.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -27,6 +30,7 @@ struct StarNet {
   TSpline ts;
   std::map<std::array<int, 3>, VertexId> id;  // canonical (sector, a, b) -> vertex
   std::map<std::array<int, 3>, FaceId> face;  // (sector, a, b) -> face
+  std::vector<int> turn;                      // per face: where its corner 0 is, as above
 
   // The canonical name of grid point (k, a, b): spoke points belong to the sector they start.
   std::array<int, 3> canonical(int k, int a, int b) const {
@@ -38,7 +42,7 @@ struct StarNet {
   VertexId vertex(int k, int a, int b) const { return id.at(canonical(k, a, b)); }
 };
 
-inline StarNet make_star_net(int n, int N = 6, std::uint32_t seed = 7) {
+inline StarNet make_star_net(int n, bool turned = false, int N = 6, std::uint32_t seed = 7) {
   StarNet s;
   s.n = n;
   s.N = N;
@@ -72,7 +76,11 @@ inline StarNet make_star_net(int n, int N = 6, std::uint32_t seed = 7) {
         const VertexId v00 = vertex(k, a, b), v10 = vertex(k, a + 1, b),
                        v11 = vertex(k, a + 1, b + 1), v01 = vertex(k, a, b + 1);
         s.face[{k, a, b}] = FaceId(fl.faces.size());
-        fl.faces.push_back({{v00, v10, v11, v01}, {}});
+        const int r = turned ? static_cast<int>(rng() % 4) : 0;
+        std::vector<VertexId> loop{v00, v10, v11, v01};
+        std::rotate(loop.begin(), loop.begin() + r, loop.end());
+        s.turn.push_back(r);
+        fl.faces.push_back({loop, {}});
         const double du = s.e[static_cast<std::size_t>(k)][static_cast<std::size_t>(a)];
         const double dv = s.e[static_cast<std::size_t>((k + 1) % n)][static_cast<std::size_t>(b)];
         interval(v00, v10, du);

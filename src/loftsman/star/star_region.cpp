@@ -35,9 +35,8 @@ FaceRect rect_from_corner(int c, double a0, double a1, double b0, double b1,
   return {x0 * size[0], x1 * size[0], y0 * size[1], y1 * size[1]};
 }
 
-StarElement element(FaceId f, FaceRect local, LocalDir u_dir, const BezierRows& rows,
-                    const LocalColumns& cols) {
-  StarElement e{f, local, u_dir, {}, {}};
+StarElement element(FaceId f, FaceRect local, const BezierRows& rows, const LocalColumns& cols) {
+  StarElement e{f, local, {}, {}};
   for (int c = 0; c < rows.cols(); ++c) {
     if (rows.col(c).isZero(0)) continue;
     e.vertices.push_back(cols.vertices()[static_cast<std::size_t>(c)]);
@@ -103,12 +102,13 @@ std::vector<StarElement> star_elements(const TMesh& mesh, const KnotData& knots,
     const FaceId f = region.ring1[k];
     const std::array<double, 2> size{frames.extent(f, 0), frames.extent(f, 1)};
     for (int p = 0; p < 4; ++p)
-      out.push_back(
-          element(f, rect_from_corner(corner[k], kA[p][0], kA[p][1], kB[p][0], kB[p][1], size),
-                  corner[k], pieces[k][static_cast<std::size_t>(p)], cols));
+      // Back in the face's frame: turning to corner 4 - c undoes turning to corner c.
+      out.push_back(element(
+          f, rect_from_corner(corner[k], kA[p][0], kA[p][1], kB[p][0], kB[p][1], size),
+          turn_to_corner(pieces[k][static_cast<std::size_t>(p)], (4 - corner[k]) % 4), cols));
   }
   for (FaceId g : region.ring2)
-    out.push_back(element(g, {0, frames.extent(g, 0), 0, frames.extent(g, 1)}, 0,
+    out.push_back(element(g, {0, frames.extent(g, 0), 0, frames.extent(g, 1)},
                           face_rule_points(mesh, knots, frames, g, cols), cols));
   return out;
 }

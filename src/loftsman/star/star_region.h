@@ -11,9 +11,9 @@
 /// functions' pieces depend only on knots their rays reach, so ordinary extraction applies and
 /// the surface is C2 across the rim (the rules are the B-spline's own there).
 ///
-/// Each element is a face (2-ring) or a quarter of one (1-ring), with its patch's u axis along a
-/// direction of the face's frame, and an operator of 16 coefficients per control point: a dense
-/// operator for the Bezier cache (extract/bezier_mesh.h).
+/// Each element is a face (2-ring) or a quarter of one (1-ring), with its patch in the face's
+/// frame, and an operator of 16 coefficients per control point: a dense operator for the Bezier
+/// cache (extract/bezier_mesh.h).
 
 #include <array>
 #include <vector>
@@ -47,10 +47,9 @@ StarRegion star_region(const TMesh& mesh, VertexId v);
 /// A Bezier element the star layer forms, with its dense operator.
 struct StarElement {
   FaceId face;
-  FaceRect local;      ///< its rectangle in the face's frame (knot lengths from corner 0)
-  LocalDir u_dir = 0;  ///< the face-frame direction of its patch's u axis
-  /// The control points it depends on and, per point, its 16 Bernstein coefficients
-  /// (index i + 4 j, i along u).
+  FaceRect local;  ///< its rectangle in the face's frame (knot lengths from corner 0)
+  /// The control points it depends on and, per point, its 16 Bernstein coefficients (index
+  /// i + 4 j, i along the face frame's u axis: the patch's axes are the face's).
   std::vector<VertexId> vertices;
   std::vector<std::array<double, 16>> rows;
 };
