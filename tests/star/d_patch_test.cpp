@@ -70,13 +70,13 @@ TEST(DPatchProjector, PhaseHasTheCheckedValues) {
 // Patches as rows over coordinates: evaluation with derivatives
 
 struct Jet {
-  Eigen::Vector3d p, du, dv, duu, dvv;
+  Eigen::Vector3d p, du, dv, duu, dvv, duv;
 };
 
 Jet eval(const std::array<Eigen::Vector3d, 16>& b, double u, double v) {
   const Bernstein3 bu = bernstein3(u), bv = bernstein3(v);
   Jet j{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-        Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+        Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) {
       const Eigen::Vector3d& q = b[static_cast<std::size_t>(x + 4 * y)];
@@ -85,6 +85,7 @@ Jet eval(const std::array<Eigen::Vector3d, 16>& b, double u, double v) {
       j.dv += bu.b[x] * bv.d1[y] * q;
       j.duu += bu.d2[x] * bv.b[y] * q;
       j.dvv += bu.b[x] * bv.d2[y] * q;
+      j.duv += bu.d1[x] * bv.d1[y] * q;
     }
   return j;
 }
@@ -263,11 +264,11 @@ class Region {
         const double lx = e.local.u1 - e.local.u0, ly = e.local.v1 - e.local.v0;
         const Jet p = eval(points(e), (x - e.local.u0) / lx, (y - e.local.v0) / ly);
         const Eigen::Vector3d sx = p.du / lx, sy = p.dv / ly, sxx = p.duu / (lx * lx),
-                              syy = p.dvv / (ly * ly);
-        Jet j{p.p, sx, sy, sxx, syy};
-        if (r == 1) j = {p.p, -sy, sx, syy, sxx};
-        if (r == 2) j = {p.p, -sx, -sy, sxx, syy};
-        if (r == 3) j = {p.p, sy, -sx, syy, sxx};
+                              syy = p.dvv / (ly * ly), sxy = p.duv / (lx * ly);
+        Jet j{p.p, sx, sy, sxx, syy, sxy};
+        if (r == 1) j = {p.p, -sy, sx, syy, sxx, -sxy};
+        if (r == 2) j = {p.p, -sx, -sy, sxx, syy, sxy};
+        if (r == 3) j = {p.p, sy, -sx, syy, sxx, -sxy};
         return j;
       }
     ADD_FAILURE() << "no element at sector " << k << " (" << A << ", " << B << ")";
@@ -428,6 +429,41 @@ TEST_P(StarRegionOnValence, SecondDerivativesAreContinuousAcrossTheRim) {
     }
   RecordProperty("worst_relative_jump", sci(worst));
   EXPECT_LT(worst, 1e-12);
+}
+
+// Mean and Gaussian curvature of the surface at a jet.
+std::array<double, 2> curvatures(const Jet& j) {
+  const Eigen::Vector3d n = j.du.cross(j.dv).normalized();
+  const double e = j.du.dot(j.du), f = j.du.dot(j.dv), g = j.dv.dot(j.dv);
+  const double l = j.duu.dot(n), m = j.duv.dot(n), nn = j.dvv.dot(n);
+  const double det = e * g - f * f;
+  return {(e * nn - 2 * f * m + g * l) / (2 * det), (l * nn - m * m) / det};
+}
+
+TEST_P(StarRegionOnValence, CurvatureGrowsLikeOneOverTheDistanceToTheStarPoint) {
+  // The D-patch is G1, not curvature continuous, at the star point: the collapsed corner leaves
+  // b30, b31, b22 free, so the normal curvature along a line into the star point grows like 1/d
+  // in the parameter distance d (algorithms.md 7.5). Measured here so the docs stay true:
+  // max |H| over the sectors times d settles to a constant as d -> 0.
+  const testing::StarNet net = this->net();
+  const Region r(net);
+  std::vector<double> h_times_d;
+  for (double d : {1e-1, 1e-2, 1e-3, 1e-4}) {
+    double worst = 0;
+    for (int k = 0; k < net.n; ++k)
+      worst = std::max(worst, std::abs(curvatures(r.at(k, d, d, 0, 0))[0]));
+    h_times_d.push_back(worst * d);
+  }
+  RecordProperty("max_H_times_d", sci(h_times_d[0]) + " " + sci(h_times_d[1]) + " " +
+                                      sci(h_times_d[2]) + " " + sci(h_times_d[3]));
+  EXPECT_GT(h_times_d.back(), 1e-5);  // unbounded: |H| ~ c / d with c > 0, far above rounding
+  EXPECT_NEAR(h_times_d[3] / h_times_d[2], 1.0, 0.05);
+  // Away from the star point it is an ordinary bicubic: at the rim of the 1-ring, bounded.
+  double rim = 0;
+  for (int k = 0; k < net.n; ++k)
+    rim = std::max(rim, std::abs(curvatures(r.at(k, 1, 1, -1e-9, -1e-9))[0]));
+  RecordProperty("max_H_at_the_rim", sci(rim));
+  EXPECT_LT(rim, 1.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Valences, StarRegionOnValence,
