@@ -7,7 +7,7 @@ loftsman_layer(knots
   DEPS loftsman_tmesh loftsman_basis)
 # star: the surface around star points (D-patch), as dense extraction operators (algorithms.md 7).
 loftsman_layer(star SOURCES star/d_patch.cpp star/face_rules.cpp star/star_region.cpp DEPS loftsman_knots)
-loftsman_layer(extract SOURCES extract/support_walk.cpp extract/bezier_mesh.cpp extract/nurbs.cpp DEPS loftsman_knots)
+loftsman_layer(extract SOURCES extract/support_walk.cpp extract/bezier_mesh.cpp extract/nurbs.cpp DEPS loftsman_knots loftsman_star)
 loftsman_layer(eval SOURCES eval/evaluator.cpp eval/differential.cpp eval/surface_evaluator.cpp eval/element_grids.cpp eval/tessellate.cpp eval/closest_point.cpp DEPS loftsman_extract)
 file(GLOB ops_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ops/*.cpp)
 loftsman_layer(ops SOURCES ${ops_srcs} DEPS loftsman_eval)

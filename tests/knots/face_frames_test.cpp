@@ -2,7 +2,8 @@
 // global chart the knot vectors and the surface equal those of the global walk they replaced
 // (support/global_rule1.h), also with every face's frame turned at random; on a T-mesh with a star
 // point, every vertex whose rays stay clear of the star point's two rings gets its knot vectors,
-// equal to those of the planar mesh its rays see.
+// equal to those of the planar mesh its rays see, and those on its spokes get theirs with a
+// stand-in past it.
 
 #include "loftsman/knots/face_frames.h"
 
@@ -272,12 +273,33 @@ TEST(LocalRule1, StarPointMeshGivesKnotsToEveryVertexClearOfTheTwoRings) {
   std::array<std::map<std::array<int, 2>, VertexId>, StarMesh::kSectors> planar_at;
   std::vector<TSpline> planar;
   for (int k = 0; k < StarMesh::kSectors; ++k) planar.push_back(star.planar(k, &planar_at[k]));
-  int checked = 0, blocked = 0;
+  int checked = 0, blocked = 0, into_star = 0;
   for (std::size_t v = 0; v < m.n_vertices(); ++v) {
     const AnchorKnots& a = ak[v];
     if (!a.is_defined()) {
       ++blocked;
       EXPECT_EQ(a.star, VertexId(0u)) << "vertex " << v;
+      continue;
+    }
+    if (a.star.is_valid()) {
+      // On spoke k at distance j = 1, 2 from the star point: the ray inward hits the spoke's
+      // vertices up to the star point, and a knot past it stands in at one more interval of the
+      // spoke's first edge.
+      ++into_star;
+      EXPECT_EQ(a.star, VertexId(0u));
+      int k = -1, j = -1;
+      for (const auto& [key, id] : star.id)
+        if (id == VertexId(v) && key[1] == 0) k = (key[0] + 1) % StarMesh::kSectors, j = key[2];
+      ASSERT_TRUE(j == 1 || j == 2) << "vertex " << v;
+      const double h0 = star.e[k][0], h1 = star.e[k][1];
+      const std::array<double, 2> want =
+          j == 1 ? std::array<double, 2>{h0, 2 * h0} : std::array<double, 2>{h1, h1 + h0};
+      int found = 0;
+      for (LocalDir d = 0; d < 4; ++d) {
+        const auto r = a.reach(d);
+        found += std::abs(r[0] - want[0]) < 1e-14 && std::abs(r[1] - want[1]) < 1e-14;
+      }
+      EXPECT_GE(found, 1) << "vertex " << v << " on spoke " << k << " at " << j;
       continue;
     }
     // The anchor's frame is a face of sector k; find the vertex's (a, b) in that sector.
@@ -307,9 +329,10 @@ TEST(LocalRule1, StarPointMeshGivesKnotsToEveryVertexClearOfTheTwoRings) {
     }
   }
   EXPECT_GT(checked, 150);
-  // Exactly the vertices whose rays run into the centre are undefined: those on the spokes
-  // within two lines of it, and the centre itself.
-  EXPECT_EQ(blocked, 1 + StarMesh::kSectors * 2);
+  // Exactly the vertices whose rays run into the centre along a spoke, those on the spokes within
+  // two lines of it, have knots with a stand-in past it; the centre itself has none.
+  EXPECT_EQ(into_star, StarMesh::kSectors * 2);
+  EXPECT_EQ(blocked, 1);
 }
 
 TEST(LocalRule1, StarPointsGetNoChartKnots) {

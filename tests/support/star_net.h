@@ -6,7 +6,8 @@
 // turns). Spoke k carries the knot
 // intervals e[k][0..N-1] outward, so sector k's a-intervals are spoke k's and its b-intervals
 // spoke k + 1's. The intervals next to the star point are 1 (the star-point rules need them
-// equal); the rest vary. Points lie on a wavy surface over a regular n-gon layout, jittered.
+// equal); the rest vary. Points lie on a wavy surface over a regular n-gon layout, jittered. The
+// outer boundary floats (phantom intervals 0.6, 0.4), so the domain is the faces with a, b < N - 1.
 
 #include <algorithm>
 #include <array>
@@ -88,7 +89,13 @@ inline StarNet make_star_net(int n, bool turned = false, int N = 6, std::uint32_
         interval(v00, v01, dv);
         interval(v10, v11, dv);
       }
-  s.ts = tspline_from_face_list(fl);
+  // A floating outer boundary (phantom intervals 0.6, 0.4): the outermost faces are outside the
+  // domain, and every face inside has a full set of functions.
+  const TSpline open = tspline_from_face_list(fl);
+  KnotData kd = open.knots();
+  for (std::size_t x = 0; x < open.mesh().n_edges(); ++x)
+    if (open.mesh().is_boundary(EdgeId(x))) kd.phantoms[x] = {0.6, 0.4};
+  s.ts = TSpline(open.mesh(), kd, open.points());
   return s;
 }
 

@@ -15,6 +15,7 @@
 #include "loftsman/core/parallel.h"
 #include "loftsman/core/tolerances.h"
 #include "loftsman/knots/validate.h"
+#include "loftsman/star/star_region.h"
 
 namespace loftsman {
 namespace {
@@ -204,7 +205,7 @@ BezierMesh::BezierMesh(const TSpline& edited, const BezierMesh& previous, const 
 }
 
 void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpline* before) {
-  require_evaluable(ts);
+  require_valid(ts);
   const TMesh& m = ts.mesh();
   const FaceFrames& frames = ts.face_frames();
   const BigVector<AnchorKnots>& anchors = ts.anchor_knots();
@@ -217,13 +218,39 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   tolerance_ = frames.tolerance;
   const double tol = tolerance_;
   const std::size_t nf = m.n_faces();
+  // Star points: the faces of their 1- and 2-rings take their patches from the star layer
+  // (star/star_region.h), as dense rows; elsewhere the functions are extracted as usual.
+  std::vector<char> star_face(nf, 0);  // 1: in a 1-ring (cut at its middle lines), 2: a 2-ring
+  std::vector<char> star_centre(n_vertices_, 0);
+  std::vector<StarElement> star_elements_list;
+  for (std::size_t v = 0; v < n_vertices_; ++v) {
+    const VertexId c(v);
+    if (m.is_isolated(c) || !m.is_star(c)) continue;
+    if (m.is_boundary(c))
+      throw InvalidModel("star point " + std::to_string(v) +
+                         " lies on the boundary; boundary star points are not supported yet");
+    const StarRegion region = star_region(m, c);
+    auto mark = [&](FaceId f, char ring) {
+      if (star_face[f.idx()])
+        throw InvalidModel("star point " + std::to_string(v) +
+                           " is too close to another: their rings share face " +
+                           std::to_string(f.idx()) + "; refine between them");
+      star_face[f.idx()] = ring;
+    };
+    for (FaceId f : region.ring1) mark(f, 1);
+    for (FaceId f : region.ring2) mark(f, 2);
+    auto els = star_elements(m, ts.knots(), frames, region);
+    star_elements_list.insert(star_elements_list.end(), els.begin(), els.end());
+    star_centre[v] = 1;
+  }
   for (std::size_t v = 0; v < anchors.size(); ++v)
-    if (!m.is_isolated(VertexId(v)) && !anchors[v].is_defined())
-      throw InvalidModel("vertex " + std::to_string(v) +
-                         " has no knot vectors: a ray meets star point " +
-                         std::to_string(anchors[v].star.idx()));
+    if (!m.is_isolated(VertexId(v)) && !anchors[v].is_defined() && !star_centre[v])
+      throw InvalidModel(
+          "vertex " + std::to_string(v) + " has no knot vectors: a ray meets star point " +
+          std::to_string(anchors[v].star.idx()) + " off a corner of the face it crosses");
+  // Functions with knot vectors; a star point's own lies in its rings alone.
   auto is_function = [&](std::size_t v) {
-    return !m.is_isolated(VertexId(v)) && !is_zero_function(anchors[v]);
+    return !m.is_isolated(VertexId(v)) && !star_centre[v] && !is_zero_function(anchors[v]);
   };
   const BigVector<LocalKnots>* chart_knots = has_chart_ ? &ts.local_knots() : nullptr;
 
@@ -246,6 +273,11 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       face_origin_[f] = {c.s, c.t};
     }
   }
+  for (std::size_t f = 0; f < nf; ++f)
+    if (star_face[f] && !in_domain[f])
+      throw InvalidModel("face " + std::to_string(f) +
+                         " near a star point has zero area or a floating side; the star-point "
+                         "rules need positive intervals around it");
   // A face's rectangle in its patch axes: the chart's box of it where the chart's cells index the
   // faces, else its frame's extents carried over.
   auto face_rect = [&](std::size_t f) {
@@ -362,9 +394,22 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // walking the faces (support_walk.h), with its knots in the face's patch axes.
   auto walk_faces = [&](Scratch& sc, std::size_t v, auto&& visit) {
     const AnchorKnots& a = anchors[v];
-    sc.walker->for_each_face(a, [&](FaceId g, const FrameMap& to_g) {
-      if (in_domain[g.idx()]) visit(g, map_knots(a, to_g.then(to_patch(g))));
-    });
+    // Through a star point's rings only where they touch the anchor: the way out from it, not
+    // round the star point (support_walk.h).
+    auto enter = [&](FaceId g) {
+      if (!star_face[g.idx()]) return true;
+      bool touches = false;
+      m.for_each_face_halfedge(
+          g, [&](HalfedgeId h) { touches = touches || m.from_vertex(h) == VertexId(v); });
+      return touches;
+    };
+    sc.walker->for_each_face(
+        a,
+        [&](FaceId g, const FrameMap& to_g) {
+          if (in_domain[g.idx()] && !star_face[g.idx()])
+            visit(g, map_knots(a, to_g.then(to_patch(g))));
+        },
+        enter);
   };
 
   // Every function's knot lines inside the faces its support covers, gathered per face (the cut
@@ -453,6 +498,16 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     std::sort(blocks.begin(), blocks.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
     for (auto& b : blocks) parts.push_back(std::move(b.second));
+    // The D-patch splits every 1-ring face at its middle lines.
+    std::vector<Segment> halves;
+    for (std::size_t f = 0; f < nf; ++f) {
+      if (star_face[f] != 1) continue;
+      const FaceRect r = face_rect(f);
+      const auto g = static_cast<std::uint32_t>(f);
+      halves.push_back({g, 0, 0.5 * (r.u0 + r.u1), r.v0, r.v1});
+      halves.push_back({g, 1, 0.5 * (r.v0 + r.v1), r.u0, r.u1});
+    }
+    parts.push_back(std::move(halves));
   }
   std::vector<std::uint32_t> seg_begin(nf + 1, 0);
   for (const auto& part : parts)
@@ -536,6 +591,32 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     if (off_lines)
       throw InvalidModel("internal: an element does not end on the chart's knot lines");
   }
+  // The star layer's elements among the cut ones, and their terms per control point.
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> star_terms(
+      star_elements_list.empty() ? 0 : n_vertices_);  // (element, index into star_rows)
+  std::vector<std::array<double, 16>> star_rows;
+  for (const StarElement& se : star_elements_list) {
+    const FaceGrid G = grid(se.face);
+    const double cu = 0.5 * (se.local.u0 + se.local.u1), cv = 0.5 * (se.local.v0 + se.local.v1);
+    const auto i =
+        static_cast<std::size_t>(std::upper_bound(G.p.begin(), G.p.end(), cu) - G.p.begin()) - 1;
+    const auto j =
+        static_cast<std::size_t>(std::upper_bound(G.q.begin(), G.q.end(), cv) - G.q.begin()) - 1;
+    const std::uint32_t e = G.at(i, j);
+    const FaceRect& r = rects_[e];
+    if (std::abs(r.u0 - se.local.u0) > tol || std::abs(r.u1 - se.local.u1) > tol ||
+        std::abs(r.v0 - se.local.v0) > tol || std::abs(r.v1 - se.local.v1) > tol)
+      throw InvalidModel("internal: a star-point element is not an element of face " +
+                         std::to_string(se.face.idx()));
+    for (std::size_t a = 0; a < se.vertices.size(); ++a) {
+      star_terms[se.vertices[a].idx()].push_back({e, static_cast<std::uint32_t>(star_rows.size())});
+      star_rows.push_back(se.rows[a]);
+    }
+  }
+  auto n_star_terms = [&](std::size_t v) {
+    return star_terms.empty() ? std::size_t{0} : star_terms[v].size();
+  };
+
   patches_.resize(ne);  // left unwritten: compute_patch fills them in parallel
   polynomial_.resize(ne);
 
@@ -614,17 +695,20 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // listed in parallel; the terms are then dealt out to their elements in vertex order.
   support_begin_.assign(n_vertices_ + 1, 0);
   in_blocks([&](Scratch& sc, std::size_t begin, std::size_t end) {
-    for (std::size_t v = begin; v < end; ++v)
+    for (std::size_t v = begin; v < end; ++v) {
       if (is_function(v))
         for_each_element(sc, v, [&](std::uint32_t, const FrameKnots&) { ++support_begin_[v + 1]; });
+      support_begin_[v + 1] += static_cast<std::uint32_t>(n_star_terms(v));
+    }
   });
   for (std::size_t v = 0; v < n_vertices_; ++v) support_begin_[v + 1] += support_begin_[v];
   support_.resize(support_begin_.back());
   in_blocks([&](Scratch& sc, std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
-      if (!is_function(v)) continue;
       std::uint32_t at = support_begin_[v];
-      for_each_element(sc, v, [&](std::uint32_t e, const FrameKnots&) { support_[at++] = e; });
+      if (is_function(v))
+        for_each_element(sc, v, [&](std::uint32_t e, const FrameKnots&) { support_[at++] = e; });
+      for (std::size_t k = 0; k < n_star_terms(v); ++k) support_[at++] = star_terms[v][k].first;
     }
   });
   term_begin_.assign(ne + 1, 0);
@@ -654,6 +738,13 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   };
   Scratch sc = scratch();
   for (std::size_t v = 0; v < anchors.size(); ++v) {
+    for (std::size_t k = 0; k < n_star_terms(v); ++k) {
+      const auto [e, row] = star_terms[v][k];
+      std::uint32_t& slot = fill[e];
+      term_vertex_[slot] = static_cast<std::uint32_t>(v);
+      term_rows_[slot++] = {static_cast<std::uint32_t>(dense_.size()), kDense};
+      dense_.push_back(star_rows[row]);
+    }
     if (!is_function(v)) continue;
     u_rows.clear();
     v_rows.clear();

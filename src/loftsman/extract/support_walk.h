@@ -87,8 +87,14 @@ class SupportWalker {
 
   /// Calls visit(face, anchor_to_face) for every face the support of the defined anchor a
   /// overlaps with positive area, where anchor_to_face maps the anchor's frame into the face's.
+  /// The walk goes only through faces for which enter(face) holds (and the anchor's own): near a
+  /// star point the frames carried round it do not close up, so a walk must not wind round it.
+  template <class Visit, class Enter>
+  void for_each_face(const AnchorKnots& a, Visit&& visit, Enter&& enter);
   template <class Visit>
-  void for_each_face(const AnchorKnots& a, Visit&& visit);
+  void for_each_face(const AnchorKnots& a, Visit&& visit) {
+    for_each_face(a, visit, [](FaceId) { return true; });
+  }
 
  private:
   const TMesh& mesh_;
@@ -99,8 +105,8 @@ class SupportWalker {
   std::uint32_t walk_ = 0;
 };
 
-template <class Visit>
-void SupportWalker::for_each_face(const AnchorKnots& a, Visit&& visit) {
+template <class Visit, class Enter>
+void SupportWalker::for_each_face(const AnchorKnots& a, Visit&& visit, Enter&& enter) {
   if (++walk_ == 0) {  // the stamps wrapped round: start them again
     std::fill(stamp_.begin(), stamp_.end(), 0u);
     walk_ = 1;
@@ -120,7 +126,7 @@ void SupportWalker::for_each_face(const AnchorKnots& a, Visit&& visit) {
       visit(g, m);
     mesh_.for_each_face_halfedge(g, [&](HalfedgeId h) {
       const FaceId n = mesh_.face(TMesh::opposite(h));
-      if (!n.is_valid() || stamp_[n.idx()] == walk_) return;
+      if (!n.is_valid() || stamp_[n.idx()] == walk_ || !enter(n)) return;
       stamp_[n.idx()] = walk_;
       const FrameMap mn = m.then(frame_across(mesh_, frames_, h));
       if (face_meet(mn.apply(support), frames_.size[n.idx()], frames_.tolerance) == FaceMeet::kNone)

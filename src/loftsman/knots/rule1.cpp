@@ -146,6 +146,7 @@ class LocalRayCaster {
         const Fan::Target go = fan_at(at).toward(ref, rel);
         if (go.kind == Fan::Target::kStar) {
           out.star = at;
+          out.blocked = true;
           return out;
         }
         if (go.kind == Fan::Target::kLeave) {
@@ -153,12 +154,19 @@ class LocalRayCaster {
           break;
         }
         if (go.kind == Fan::Target::kEdge) {
-          along_ += k_.interval(TMesh::edge(go.h));
+          const double step = k_.interval(TMesh::edge(go.h));
+          along_ += step;
           at = m_.to_vertex(go.h);
           ref = TMesh::opposite(go.h);
           rel = 2;
           const Fan& fan = fan_at(at);
           if (fan.is_star()) {
+            // A star point along a spoke is a hit (it has edges across the ray); there is no
+            // straight on past it, so a knot still needed continues by the spoke's interval: a
+            // stand-in that no piece outside the star point's rings depends on.
+            hit(along_);
+            hit(along_ + step);
+            out.reach = hits_;
             out.star = at;
             return out;
           }
@@ -193,6 +201,7 @@ class LocalRayCaster {
           // A star point stops the ray before it counts, as when the ray comes along an edge.
           if (fan_at(at).is_star()) {
             out.star = at;
+            out.blocked = true;
             return out;
           }
           hit(along_);
@@ -289,10 +298,8 @@ AnchorKnots anchor_knots(const TMesh& m, LocalRayCaster& rc, const FaceFrames& f
   std::array<std::array<double, 2>, 4> reach;
   for (LocalDir d = 0; d < 4; ++d) {
     const RayReach r = rc.cast(h, d);
-    if (r.star.is_valid()) {
-      a.star = r.star;
-      return a;
-    }
+    if (r.star.is_valid()) a.star = r.star;
+    if (r.blocked) return a;
     reach[static_cast<std::size_t>(d)] = r.reach;
   }
   a.face = m.face(h);

@@ -12,8 +12,11 @@
 /// accumulates is distance, the sum of the intervals and face extents it crosses, never a global
 /// coordinate. "Straight on" at a vertex is two quarter turns of its fan (each face where it is a
 /// corner is one, each face where it lies on a side two), so a ray that reaches a star point
-/// (a fan of other than four quarter turns) stops there: that vertex's knots are the star layer's
-/// business. A vertex on the ray counts as a hit when it has an edge perpendicular to the ray,
+/// (a fan of other than four quarter turns) stops there. Along an edge the star point is a hit,
+/// and a second knot still needed past it continues by that edge's interval: a stand-in, since
+/// the star layer forms the surface on the star point's rings (star/star_region.h) and no
+/// function's piece outside them depends on a knot beyond the star point. A ray that starts at a
+/// star point, or meets one that is not a corner of the face it crosses, has no knots. A vertex on the ray counts as a hit when it has an edge perpendicular to the ray,
 /// which includes a T-junction stem ending exactly on the ray line. A ray crossing a face never
 /// leaves through one of its corners (that would be travelling along the face's side); zero knot
 /// intervals therefore give distinct, repeated knots. A ray that leaves the mesh continues with
@@ -46,7 +49,9 @@ struct AnchorKnots {
   FaceId face;  ///< the frame: the face of the vertex's first outgoing halfedge with a face
   FaceUV at;    ///< the anchor in that frame
   std::array<double, 4> s{}, t{};
-  /// Set, with face invalid, when a ray of this vertex reached a star point: the point it met.
+  /// The star point a ray of this vertex ran into, if any. With face valid the knots are
+  /// defined, a knot past the star point being the stand-in above; with face invalid (the vertex
+  /// is a star point itself, or a ray met one off a face corner) there are none.
   VertexId star;
 
   bool is_defined() const { return face.is_valid(); }
@@ -63,11 +68,13 @@ struct AnchorKnots {
 };
 
 /// The distances from v to the first two hits of its ray in direction d of the frame of
-/// face(from), where from is an outgoing halfedge of v with a face; star set instead if it met a
-/// star point. \throw InvalidModel if the ray cannot leave a face (the face is not a rectangle).
+/// face(from), where from is an outgoing halfedge of v with a face; star set if it ran into a
+/// star point (and blocked if it has no hits then). \throw InvalidModel if the ray cannot leave
+/// a face (the face is not a rectangle).
 struct RayReach {
   std::array<double, 2> reach{};
-  VertexId star;  ///< valid: the ray stopped at this star point
+  VertexId star;         ///< valid: the ray stopped at this star point
+  bool blocked = false;  ///< no hits: the ray started at the star point or met it off a corner
 };
 RayReach cast_local_ray(const TMesh& mesh, const KnotData& knots, const FaceFrames& frames,
                         HalfedgeId from, LocalDir d);
