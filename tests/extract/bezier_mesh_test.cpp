@@ -14,6 +14,7 @@
 #include "loftsman/knots/builders.h"
 #include "support/chart_cut.h"
 #include "support/meshes.h"
+#include "support/neighbours.h"
 #include "support/random_tmesh.h"
 
 namespace loftsman {
@@ -410,48 +411,6 @@ TEST(BezierMeshFrames, BoundarySidesAreTheDomainsOutline) {
   EXPECT_DOUBLE_EQ(length, 12.0);  // the L of arms 3 and 1: 3 + 1 + 2 + 2 + 1 + 3
 }
 
-// Element sides know their neighbours through the per-element API: each shared piece is listed from
-// both sides with the same ranges swapped, the pieces cover every interior side, and the two
-// patches give the same point at matching positions (the cache is watertight across element sides).
-// Returns the number of pieces.
-std::size_t expect_neighbours_mutual_and_meeting(const BezierMesh& bm, double size) {
-  const SurfaceEvaluator ev(bm);
-  std::size_t pieces = 0;
-  for (std::size_t e = 0; e < bm.n_elements(); ++e)
-    for (int k = 0; k < 4; ++k) {
-      double covered = 0, last = 0;
-      for (const SideNeighbour& n : bm.neighbours(e, k)) {
-        ++pieces;
-        EXPECT_LT(n.from, n.to);
-        EXPECT_GT(n.their_from, n.their_to);
-        EXPECT_GE(n.from, last - 1e-15);  // in order along the side
-        last = n.to;
-        covered += n.to - n.from;
-        // Listed the other way round from the neighbour.
-        bool mutual = false;
-        for (const SideNeighbour& m : bm.neighbours(n.element, n.side))
-          mutual |= m.element == e && m.side == k && std::abs(m.from - n.their_to) < 1e-14 &&
-                    std::abs(m.to - n.their_from) < 1e-14;
-        EXPECT_TRUE(mutual) << "element " << e << " side " << k;
-        for (double f : {0.0, 0.3, 0.71, 1.0}) {
-          const double x = n.from + f * (n.to - n.from),
-                       y = n.their_from + f * (n.their_to - n.their_from);
-          const auto a = side_point(k, x), b = side_point(n.side, y);
-          const Point3 pa = ev.point(SurfaceLocation(static_cast<std::uint32_t>(e), a[0], a[1]));
-          const Point3 pb = ev.point(SurfaceLocation(n.element, b[0], b[1]));
-          EXPECT_LE(distance(pa, pb), 1e-13 * size)
-              << "element " << e << " side " << k << " at " << f;
-        }
-      }
-      // A side is covered wholly by neighbours or lies on the boundary (rectangular domains).
-      if (!bm.is_boundary_side(e, k))
-        EXPECT_NEAR(covered, 1.0, 1e-13) << "element " << e << " side " << k;
-      else
-        EXPECT_EQ(covered, 0.0);
-    }
-  return pieces;
-}
-
 TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
   std::mt19937 rng(77);
   for (int c = 0; c < 6; ++c) {
@@ -459,7 +418,7 @@ TEST(BezierMeshFrames, NeighboursAreMutualAndThePatchesMeetAlongThem) {
         rng, {.removals = 3 + c, .zero_intervals = c % 2 == 1, .weights = c >= 3});
     ASSERT_TRUE(ts.has_value());
     const BezierMesh bm(*ts);
-    EXPECT_GT(expect_neighbours_mutual_and_meeting(bm, testing::max_coordinate(*ts)),
+    EXPECT_GT(testing::expect_neighbours_mutual_and_meeting(bm, testing::max_coordinate(*ts)),
               2 * bm.n_elements());
   }
 }
@@ -551,7 +510,7 @@ TEST(BezierMeshFaces, WithoutAChartThePerElementApiGivesTheSameSurface) {
     // The elements tile the same faces.
     EXPECT_NEAR(area_free, area_charted, 1e-12 * area_charted);
     EXPECT_GT(turned, 0) << "no face frame was turned against the chart";
-    EXPECT_GT(expect_neighbours_mutual_and_meeting(free, size), 2 * free.n_elements());
+    EXPECT_GT(testing::expect_neighbours_mutual_and_meeting(free, size), 2 * free.n_elements());
     // A walk of a few elements' length lands where it does in the charted cache.
     for (std::size_t e = 0; e < free.n_elements(); e += 3) {
       const SurfaceLocation l = free.walk({static_cast<std::uint32_t>(e), 0.5, 0.5}, 1.7, -0.9);
