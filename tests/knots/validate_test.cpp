@@ -21,6 +21,7 @@
 #include "loftsman/knots/builders.h"
 #include "loftsman/knots/tspline.h"
 #include "support/meshes.h"
+#include "support/star_net.h"
 #include "support/validation.h"
 
 namespace loftsman {
@@ -552,6 +553,45 @@ TEST(ValidateReport, ErrorsComeFirstEvenWithAStarPoint) {
   EXPECT_EQ(all[1].kind, ViolationKind::kStarPoint) << all[1].message;
 }
 
+TEST(ValidateStarRegion, StarPointsWithWholeRingsAreValid) {
+  for (int n : {3, 5, 6})
+    for (bool turned : {false, true}) {
+      const auto all = validate(testing::make_star_net(n, turned).ts);
+      EXPECT_TRUE(is_valid(all)) << "valence " << n;
+      ASSERT_EQ(all.size(), 1u);
+      EXPECT_EQ(all[0].kind, ViolationKind::kStarPoint);
+    }
+}
+
+TEST(ValidateStarRegion, EachBrokenPreconditionIsExplained) {
+  auto star_error = [](const TSpline& ts) {
+    const auto all = validate(ts);
+    const auto e = of_kind(all, ViolationKind::kStarRegion);
+    EXPECT_EQ(e.size(), 1u);
+    EXPECT_FALSE(is_valid(all));
+    if (e.empty()) return std::string();
+    EXPECT_EQ(e[0].severity, Severity::kError);
+    EXPECT_EQ(e[0].vertices.front(), VertexId(0u));
+    expect_names_its_elements(e[0]);
+    return e[0].message;
+  };
+  // Rings that reach the boundary: a star of one ring of faces.
+  EXPECT_NE(star_error(tspline_from_face_list(star_list(5))).find("boundary"), std::string::npos);
+  // Unequal intervals on its edges.
+  const auto uneven = testing::make_star_net(
+      5, false, 6, 7, [](int k, int i, double d) { return k == 2 && i == 0 ? 1.25 : d; });
+  const std::string why = star_error(uneven.ts);
+  EXPECT_NE(why.find("unequal"), std::string::npos) << why;
+  EXPECT_NE(why.find("1.25"), std::string::npos) << why;
+  // A crease (zero interval) in its 2-ring.
+  const auto crease = testing::make_star_net(
+      6, true, 6, 7, [](int k, int i, double d) { return k == 4 && i == 1 ? 0.0 : d; });
+  EXPECT_NE(star_error(crease.ts).find("zero knot interval"), std::string::npos);
+  // Rings too near the boundary: two faces to a sector side.
+  EXPECT_NE(star_error(testing::make_star_net(3, false, 2).ts).find("boundary"),
+            std::string::npos);
+}
+
 TEST(ValidateReport, RequireValidListsTheErrorsOnly) {
   const TSpline ts = star_with_face_sum_error();
   const auto all = validate(ts);
@@ -577,8 +617,9 @@ TEST(ValidateReport, RequireValidListsTheErrorsOnly) {
 }
 
 TEST(ValidateReport, RequireEvaluableRefusesStarPoints) {
-  // A star point is only a warning for validate(), but it cannot be evaluated yet.
-  const TSpline star = tspline_from_face_list(star_list(5));
+  // A star point with its rings whole is only a warning for validate(), but the direct
+  // evaluation of blending functions cannot serve it.
+  const TSpline star = testing::make_star_net(5).ts;
   EXPECT_NO_THROW(require_valid(star));
   try {
     require_evaluable(star);

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <random>
@@ -43,15 +44,23 @@ struct StarNet {
   VertexId vertex(int k, int a, int b) const { return id.at(canonical(k, a, b)); }
 };
 
-inline StarNet make_star_net(int n, bool turned = false, int N = 6, std::uint32_t seed = 7) {
+// interval(k, i, d) may replace spoke k's i-th interval d (tests of the preconditions).
+inline StarNet make_star_net(
+    int n, bool turned = false, int N = 6, std::uint32_t seed = 7,
+    const std::function<double(int, int, double)>& interval = [](int, int, double d) {
+      return d;
+    }) {
   StarNet s;
   s.n = n;
   s.N = N;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> len(0.6, 1.5), jitter(-0.04, 0.04);
   s.e.assign(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(N)));
-  for (auto& spoke : s.e)
-    for (int i = 0; i < N; ++i) spoke[static_cast<std::size_t>(i)] = i == 0 ? 1.0 : len(rng);
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < N; ++i) {
+      const double d = i == 0 ? 1.0 : len(rng);
+      s.e[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] = interval(k, i, d);
+    }
   FaceList fl;
   auto vertex = [&](int k, int a, int b) {
     const auto key = s.canonical(k, a, b);
@@ -67,7 +76,7 @@ inline StarNet make_star_net(int n, bool turned = false, int N = 6, std::uint32_
     return it->second;
   };
   std::set<std::pair<std::uint32_t, std::uint32_t>> have;
-  auto interval = [&](VertexId a, VertexId b, double d) {
+  auto add_interval = [&](VertexId a, VertexId b, double d) {
     if (have.insert({std::min(a.idx(), b.idx()), std::max(a.idx(), b.idx())}).second)
       fl.intervals.push_back({a, b, d});
   };
@@ -84,10 +93,10 @@ inline StarNet make_star_net(int n, bool turned = false, int N = 6, std::uint32_
         fl.faces.push_back({loop, {}});
         const double du = s.e[static_cast<std::size_t>(k)][static_cast<std::size_t>(a)];
         const double dv = s.e[static_cast<std::size_t>((k + 1) % n)][static_cast<std::size_t>(b)];
-        interval(v00, v10, du);
-        interval(v01, v11, du);
-        interval(v00, v01, dv);
-        interval(v10, v11, dv);
+        add_interval(v00, v10, du);
+        add_interval(v01, v11, du);
+        add_interval(v00, v01, dv);
+        add_interval(v10, v11, dv);
       }
   // A floating outer boundary (phantom intervals 0.6, 0.4): the outermost faces are outside the
   // domain, and every face inside has a full set of functions.

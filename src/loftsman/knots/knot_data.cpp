@@ -19,6 +19,7 @@ const char* to_string(ViolationKind kind) {
     case ViolationKind::kConnectionRule: return "connection-rule";
     case ViolationKind::kParameterization: return "parameterization";
     case ViolationKind::kStarPoint: return "star-point";
+    case ViolationKind::kStarRegion: return "star-region";
     case ViolationKind::kBadWeight: return "bad-weight";
     case ViolationKind::kNonFiniteCoordinate: return "non-finite-coordinate";
     case ViolationKind::kDegenerateBlending: return "degenerate-blending";

@@ -130,6 +130,129 @@ bool is_valid(const std::vector<Violation>& v) {
 
 namespace {
 
+// The preconditions of the star-point construction (star/face_rules.h, star/star_region.h;
+// algorithms.md 7): the star point is inside the surface and a corner of every face round it,
+// its edges have equal intervals, and the faces its rules read (those sharing a vertex with a
+// face of its 1- or 2-ring) have one edge a side, positive intervals and faces across every
+// side, with only regular vertices at the corners of its ring faces. Star points whose rings
+// share a face are too close. One error per star point: the first precondition it breaks.
+template <class Add>
+void check_star_regions(const TMesh& m, const KnotData& k, Add& add) {
+  std::vector<int> owner(m.n_faces(), -1);  // the star point whose rings hold the face
+  for (std::size_t i = 0; i < m.n_vertices(); ++i) {
+    const VertexId v(i);
+    if (m.is_isolated(v) || !m.is_star(v)) continue;
+    const std::string star = "star point " + std::to_string(i);
+    auto fail = [&](const std::string& why, std::vector<VertexId> vs = {},
+                    std::vector<FaceId> fs = {}) {
+      vs.insert(vs.begin(), v);
+      add(ViolationKind::kStarRegion, star + ": " + why, vs, {}, fs);
+    };
+    if (m.is_boundary(v)) {
+      fail("it lies on the boundary; boundary star points are not supported yet");
+      continue;
+    }
+    std::vector<FaceId> ring1;
+    bool corners = true;
+    double d0 = -1, d1 = -1;
+    m.for_each_outgoing(v, [&](HalfedgeId e) {
+      corners = corners && m.starts_at_corner(e);
+      ring1.push_back(m.face(e));
+      const double d = k.interval(TMesh::edge(e));
+      if (d0 < 0) d0 = d;
+      if (std::abs(d - d0) > tol::kKnotRelative * std::max(d, d0)) d1 = d;
+    });
+    if (!corners) {
+      fail("it lies on the side of a face; it must be a corner of every face around it");
+      continue;
+    }
+    if (d1 >= 0) {
+      fail("its edges have unequal knot intervals (" + num(d0) + " and " + num(d1) +
+           "); the star-point construction needs them equal");
+      continue;
+    }
+    // The faces of its rings (sharing a vertex with the 1-ring) and those the rules read (sharing
+    // a vertex with a ring face).
+    auto around = [&](const std::vector<FaceId>& faces) {
+      std::vector<FaceId> out;
+      std::vector<char> seen(m.n_faces(), 0);
+      for (FaceId f : faces) seen[f.idx()] = 1;
+      out = faces;
+      for (FaceId f : faces)
+        m.for_each_face_halfedge(f, [&](HalfedgeId h) {
+          m.for_each_outgoing(m.from_vertex(h), [&](HalfedgeId e) {
+            const FaceId g = m.face(e);
+            if (g.is_valid() && !seen[g.idx()]) {
+              seen[g.idx()] = 1;
+              out.push_back(g);
+            }
+          });
+        });
+      return out;
+    };
+    const std::vector<FaceId> rings = around(ring1), read = around(rings);
+    std::string why;
+    std::vector<VertexId> at;
+    std::vector<FaceId> where;
+    for (FaceId f : rings) {
+      if (owner[f.idx()] >= 0 && why.empty()) {
+        why = "it is too close to star point " + std::to_string(owner[f.idx()]) +
+              ": their rings share face " + std::to_string(f.idx()) +
+              "; refine between them so that at least four faces separate them";
+        where = {f};
+      }
+      m.for_each_face_halfedge(f, [&](HalfedgeId h) {
+        const VertexId w = m.from_vertex(h);
+        if (w == v || !why.empty()) return;
+        if (m.is_boundary(w)) {
+          why = "its rings reach the boundary at vertex " + std::to_string(w.idx()) +
+                "; it needs two rings of faces all round";
+          at = {w};
+        } else if (m.is_star(w)) {
+          why = "it is too close to star point " + std::to_string(w.idx()) +
+                "; refine between them so that at least four faces separate them";
+          at = {w};
+        }
+      });
+    }
+    for (FaceId f : read) {
+      if (!why.empty()) break;
+      int n = 0;
+      m.for_each_face_halfedge(f, [&](HalfedgeId h) {
+        ++n;
+        if (!why.empty()) return;
+        const EdgeId e = TMesh::edge(h);
+        if (!m.starts_at_corner(h)) {
+          why = "face " + std::to_string(f.idx()) + " near it has a T-junction at vertex " +
+                std::to_string(m.from_vertex(h).idx()) +
+                "; the star-point construction needs whole faces for two rings round it and one "
+                "more: refine so that the T-junction lies further out";
+          at = {m.from_vertex(h)};
+          where = {f};
+        } else if (m.is_boundary(TMesh::opposite(h))) {
+          why = "its rings come within a face of the boundary (face " + std::to_string(f.idx()) +
+                "); it needs two rings of faces all round and one more";
+          where = {f};
+        } else if (!(k.interval(e) > 0)) {
+          why = "face " + std::to_string(f.idx()) + " near it has a zero knot interval (" +
+                ename(m, e) + "); creases must stay clear of a star point's rings";
+          where = {f};
+        }
+      });
+      if (why.empty() && n != 4) {
+        why = "face " + std::to_string(f.idx()) + " near it has " + std::to_string(n) +
+              " edges; the star-point construction needs four-sided faces there";
+        where = {f};
+      }
+    }
+    if (!why.empty()) {
+      fail(why, at, where);
+      continue;
+    }
+    for (FaceId f : rings) owner[f.idx()] = static_cast<int>(i);
+  }
+}
+
 // Two points with one blending function: their knot vectors agree value for value. Two anchors
 // on one row (or column) never do (equal windows of a sorted sequence are all one value, a zero
 // function), so this needs index lines sharing a knot value in both directions
@@ -236,8 +359,10 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
     if (m.is_star(v)) {
       has_star = true;
       add(ViolationKind::kStarPoint, vname(v) + " is a star point (valence " +
-          std::to_string(m.valence(v)) + "); star-point surfaces can be stored and inspected but "
-          "not yet evaluated", {v}, {}, {}, Severity::kWarning);
+          std::to_string(m.valence(v)) + "): the surface there is a D-patch, tangent-plane "
+          "continuous with curvature unbounded at the point; IGES/STEP export and (s, t) "
+          "evaluation are not available for surfaces with star points yet",
+          {v}, {}, {}, Severity::kWarning);
     }
   }
 
@@ -262,7 +387,11 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
     }
   }
 
-  if (has_star) return out;  // no global parameterization to check the rest against yet
+  if (has_star) {
+    // No global parameterization to check the rest against; the star points' own preconditions.
+    if (intervals_ok) check_star_regions(m, k, add);
+    return out;
+  }
   const ParameterizationResult& pr = ts.parameterization_result();
   if (!pr.ok) {
     if (intervals_ok) out.insert(out.end(), pr.problems.begin(), pr.problems.end());

@@ -24,7 +24,8 @@ enum class ViolationKind {
   kFaceSum,              ///< Rule 1: opposite sides of a face do not sum equal
   kConnectionRule,       ///< Rule 2: T-junctions facing each other are not connected
   kParameterization,     ///< no consistent global (s, t) parameterization
-  kStarPoint,            ///< valence other than 4: not evaluable yet
+  kStarPoint,            ///< warning: valence other than 4 (what works on such surfaces)
+  kStarRegion,           ///< a star point's surroundings break the construction's preconditions
   kBadWeight,            ///< weight <= 0 or not finite
   kNonFiniteCoordinate,  ///< control point coordinate NaN or infinite
   kDegenerateBlending,   ///< a blending function with all s-knots or all t-knots equal
