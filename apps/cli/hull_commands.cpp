@@ -285,11 +285,19 @@ int run_sections(const SectionsOptions& o) {
       json pts = json::array();
       for (std::size_t k = 0; k < hb.branch.points.size(); ++k) {
         const SectionPoint& sp = hb.branch.points[k];
-        const Param st = h.hull->mesh(hb.surface).chart_param(sp.at);
-        pts.push_back({sp.p.x, sp.p.y, sp.p.z, st.s, st.t});
+        // (s, t) where the surface has a global chart; blank (null) where it has star points.
+        const BezierMesh& bm = h.hull->mesh(hb.surface);
         csv << '"' << c.name << "\"," << b << ",\"" << h.model.surfaces[hb.surface].name << "\","
             << (hb.mirrored ? 1 : 0) << "," << (hb.branch.closed ? 1 : 0) << "," << k << ","
-            << sp.p.x << "," << sp.p.y << "," << sp.p.z << "," << st.s << "," << st.t << "\n";
+            << sp.p.x << "," << sp.p.y << "," << sp.p.z << ",";
+        if (bm.has_chart()) {
+          const Param st = bm.chart_param(sp.at);
+          pts.push_back({sp.p.x, sp.p.y, sp.p.z, st.s, st.t});
+          csv << st.s << "," << st.t << "\n";
+        } else {
+          pts.push_back({sp.p.x, sp.p.y, sp.p.z, nullptr, nullptr});
+          csv << ",\n";
+        }
         ++n_points;
       }
       ++n_branches;

@@ -861,6 +861,12 @@ std::size_t BezierMesh::update_points(const TSpline& ts, std::span<const VertexI
   return dirty.size();
 }
 
+void BezierMesh::no_chart(const char* what) {
+  throw InvalidInput(std::string(what) +
+                     ": the surface has no global (s, t) chart (it has star points); name its "
+                     "points by element instead");
+}
+
 std::int64_t BezierMesh::find(Param p) const {
   if (!has_chart_) return -1;
   if (!bounds_.contains(p)) {  // on the edge to rounding, or outside

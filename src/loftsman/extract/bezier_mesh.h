@@ -223,8 +223,9 @@ class BezierMesh {
   /// The same as a surface location; nullopt outside the domain.
   std::optional<SurfaceLocation> locate(Param p) const;
   /// The chart parameter of a location (exactly the box's sides at u, v = 0 and 1).
-  /// \pre has_chart()
+  /// \throw InvalidInput if the surface has no chart (has_chart() false)
   Param chart_param(const SurfaceLocation& l) const {
+    if (!has_chart_) no_chart("chart_param");
     const ParamBox& b = boxes_[l.element];
     return {(1 - l.u) * b.s0 + l.u * b.s1, (1 - l.v) * b.t0 + l.v * b.t1};
   }
@@ -261,6 +262,8 @@ class BezierMesh {
   };
   static constexpr std::uint32_t kDense = UINT32_MAX;
   static constexpr ParamBox kNoBox{1, 0, 1, 0};
+  /// \throw InvalidInput: `what` needs the global chart this surface does not have.
+  [[noreturn]] static void no_chart(const char* what);
   // A face's cells: its knot lines along the patch axes and the element of each cell.
   struct FaceGrid {
     std::span<const double> p, q;
