@@ -529,26 +529,9 @@ TEST(BezierMeshFaces, WithoutAChartThePerElementApiGivesTheSameSurface) {
     const TriangleMesh tf = tessellate(free, {.segments_per_span = 3});
     const TriangleMesh tc = tessellate(charted, {.segments_per_span = 3});
     EXPECT_TRUE(tf.params.empty());
+    const std::size_t once = testing::expect_watertight(free, tf);
+    std::size_t once_charted = 0;
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
-    for (const auto& t : tf.triangles)
-      for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
-    // A vertex on the boundary lies on a side of its element that is on the domain's boundary.
-    auto on_boundary = [&](std::uint32_t x) {
-      const SurfaceLocation& l = tf.locations[x];
-      const double sides[4] = {l.v, 1 - l.u, 1 - l.v, l.u};
-      for (int k = 0; k < 4; ++k)
-        if (sides[k] == 0 && free.is_boundary_side(l.element, k)) return true;
-      return false;
-    };
-    std::size_t once = 0, once_charted = 0;
-    for (const auto& [edge, n] : uses) {
-      EXPECT_LE(n, 2);
-      if (n != 1) continue;
-      ++once;
-      EXPECT_TRUE(on_boundary(edge.first) && on_boundary(edge.second))
-          << "crack: edge " << edge.first << "-" << edge.second << " is used once inside";
-    }
-    uses.clear();
     for (const auto& t : tc.triangles)
       for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
     for (const auto& [edge, n] : uses) once_charted += n == 1;

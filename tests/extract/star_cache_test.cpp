@@ -160,27 +160,8 @@ TEST_P(StarCache, NeighboursMeetAndTheTessellationIsWatertight) {
   const testing::StarNet net = this->net();
   const BezierMesh bm(net.ts);
   EXPECT_GT(testing::expect_neighbours_mutual_and_meeting(bm, 10.0), 2 * bm.n_elements());
-  // Every edge of the triangles used twice, or once on a side on the domain's boundary.
   const TriangleMesh t = tessellate(bm, {.segments_per_span = 3});
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
-  for (const auto& x : t.triangles)
-    for (int k = 0; k < 3; ++k) ++uses[std::minmax(x[k], x[(k + 1) % 3])];
-  auto on_boundary = [&](std::uint32_t x) {
-    const SurfaceLocation& l = t.locations[x];
-    const double sides[4] = {l.v, 1 - l.u, 1 - l.v, l.u};
-    for (int k = 0; k < 4; ++k)
-      if (sides[k] == 0 && bm.is_boundary_side(l.element, k)) return true;
-    return false;
-  };
-  std::size_t once = 0;
-  for (const auto& [edge, n] : uses) {
-    EXPECT_LE(n, 2);
-    if (n != 1) continue;
-    ++once;
-    EXPECT_TRUE(on_boundary(edge.first) && on_boundary(edge.second))
-        << "crack: edge " << edge.first << "-" << edge.second << " is used once inside";
-  }
-  EXPECT_GT(once, 0u);
+  EXPECT_GT(testing::expect_watertight(bm, t), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Valences, StarCache,

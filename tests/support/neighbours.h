@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
 
 #include "loftsman/eval/surface_evaluator.h"
+#include "loftsman/eval/tessellate.h"
 #include "loftsman/extract/bezier_mesh.h"
 
 namespace loftsman::testing {
@@ -50,6 +55,31 @@ inline std::size_t expect_neighbours_mutual_and_meeting(const BezierMesh& bm, do
         EXPECT_EQ(covered, 0.0);
     }
   return pieces;
+}
+
+// A tessellation of bm is watertight: every edge of its triangles is used at most twice, and once
+// only between vertices on sides of their elements that lie on the domain's boundary. Returns the
+// number of edges used once.
+inline std::size_t expect_watertight(const BezierMesh& bm, const TriangleMesh& t) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+  for (const auto& x : t.triangles)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(x[k], x[(k + 1) % 3])];
+  auto on_boundary = [&](std::uint32_t x) {
+    const SurfaceLocation& l = t.locations[x];
+    const double sides[4] = {l.v, 1 - l.u, 1 - l.v, l.u};
+    for (int k = 0; k < 4; ++k)
+      if (sides[k] == 0 && bm.is_boundary_side(l.element, k)) return true;
+    return false;
+  };
+  std::size_t once = 0;
+  for (const auto& [edge, n] : uses) {
+    EXPECT_LE(n, 2);
+    if (n != 1) continue;
+    ++once;
+    EXPECT_TRUE(on_boundary(edge.first) && on_boundary(edge.second))
+        << "crack: edge " << edge.first << "-" << edge.second << " is used once inside";
+  }
+  return once;
 }
 
 }  // namespace loftsman::testing
