@@ -223,7 +223,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   std::vector<char> star_face(nf, 0);  // 1: in a 1-ring (cut at its middle lines), 2: a 2-ring
   std::vector<char> star_centre(n_vertices_, 0);
   std::vector<StarElement> star_elements_list;
-  for (std::size_t v = 0; v < n_vertices_; ++v) {
+  for (std::size_t v = 0; v < n_vertices_ && !chart.ok; ++v) {  // a chart means no star point
     const VertexId c(v);
     if (m.is_isolated(c) || !m.is_star(c)) continue;
     if (m.is_boundary(c))
