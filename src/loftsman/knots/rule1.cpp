@@ -198,7 +198,8 @@ class LocalRayCaster {
       for (std::size_t i = 0; i + 1 < side_.size(); ++i) {
         if (std::abs(coord(side_[i + 1]) - across) <= tol) {
           at = m_.to_vertex(side_[i]);
-          // A star point stops the ray before it counts, as when the ray comes along an edge.
+          // A star point on the side of the face the ray crosses (not a corner of it, which the
+          // star layer's preconditions rule out) stops the ray with no knots.
           if (fan_at(at).is_star()) {
             out.star = at;
             out.blocked = true;
