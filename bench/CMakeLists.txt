@@ -1,7 +1,8 @@
 find_package(benchmark REQUIRED)
 find_package(OpenCASCADE REQUIRED)
-add_executable(loftsman_bench main.cpp eval_bench.cpp)
+add_executable(loftsman_bench main.cpp eval_bench.cpp star_bench.cpp)
 target_include_directories(loftsman_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(loftsman_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(loftsman_bench PRIVATE loftsman_eval TKernel TKMath TKG3d TKGeomBase
   benchmark::benchmark)
 
