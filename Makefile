@@ -28,7 +28,7 @@ test: build
 bench: deps
 	@[ -f build-bench/build.ninja ] || cmake -S . -B build-bench -G Ninja \
 	  -DCMAKE_BUILD_TYPE=Release -DLOFTSMAN_BENCH=ON
-	cmake --build build-bench -j $(JOBS) --target loftsman_bench loftsman_hull_bench
+	cmake --build build-bench -j $(JOBS) --target loftsman_bench loftsman_hull_bench loftsman_star_curvature
 	./build-bench/bin/loftsman_bench
 	./build-bench/bin/loftsman_hull_bench
 

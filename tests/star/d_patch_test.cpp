@@ -366,15 +366,6 @@ TEST_P(StarRegionOnValence, SecondDerivativesAreContinuousAcrossTheRim) {
   EXPECT_LT(worst, 1e-12);
 }
 
-// Mean and Gaussian curvature of the surface at a jet.
-std::array<double, 2> curvatures(const Jet& j) {
-  const Eigen::Vector3d n = j.du.cross(j.dv).normalized();
-  const double e = j.du.dot(j.du), f = j.du.dot(j.dv), g = j.dv.dot(j.dv);
-  const double l = j.duu.dot(n), m = j.duv.dot(n), nn = j.dvv.dot(n);
-  const double det = e * g - f * f;
-  return {(e * nn - 2 * f * m + g * l) / (2 * det), (l * nn - m * m) / det};
-}
-
 TEST_P(StarRegionOnValence, CurvatureGrowsLikeOneOverTheDistanceToTheStarPoint) {
   // The D-patch is G1, not curvature continuous, at the star point: the collapsed corner leaves
   // b30, b31, b22 free, so the normal curvature along a line into the star point grows like 1/d
@@ -386,7 +377,7 @@ TEST_P(StarRegionOnValence, CurvatureGrowsLikeOneOverTheDistanceToTheStarPoint) 
   for (double d : {1e-1, 1e-2, 1e-3, 1e-4}) {
     double worst = 0;
     for (int k = 0; k < net.n; ++k)
-      worst = std::max(worst, std::abs(curvatures(r.at(k, d, d, 0, 0))[0]));
+      worst = std::max(worst, std::abs(testing::curvatures(r.at(k, d, d, 0, 0))[0]));
     h_times_d.push_back(worst * d);
   }
   RecordProperty("max_H_times_d", sci(h_times_d[0]) + " " + sci(h_times_d[1]) + " " +
@@ -396,7 +387,7 @@ TEST_P(StarRegionOnValence, CurvatureGrowsLikeOneOverTheDistanceToTheStarPoint) 
   // Away from the star point it is an ordinary bicubic: at the rim of the 1-ring, bounded.
   double rim = 0;
   for (int k = 0; k < net.n; ++k)
-    rim = std::max(rim, std::abs(curvatures(r.at(k, 1, 1, -1e-9, -1e-9))[0]));
+    rim = std::max(rim, std::abs(testing::curvatures(r.at(k, 1, 1, -1e-9, -1e-9))[0]));
   RecordProperty("max_H_at_the_rim", sci(rim));
   EXPECT_LT(rim, 1.0);
 }

@@ -37,6 +37,15 @@ inline Jet eval_jet(const std::array<Eigen::Vector3d, 16>& b, double u, double v
   return j;
 }
 
+// Mean and Gaussian curvature of the surface at a jet.
+inline std::array<double, 2> curvatures(const Jet& j) {
+  const Eigen::Vector3d n = j.du.cross(j.dv).normalized();
+  const double e = j.du.dot(j.du), f = j.du.dot(j.dv), g = j.dv.dot(j.dv);
+  const double l = j.duu.dot(n), m = j.duv.dot(n), nn = j.dvv.dot(n);
+  const double det = e * g - f * f;
+  return {(e * nn - 2 * f * m + g * l) / (2 * det), (l * nn - m * m) / det};
+}
+
 class StarSurface {
  public:
   StarSurface(const StarNet& net, std::vector<StarElement> elements)
