@@ -223,25 +223,15 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   std::vector<char> star_face(nf, 0);  // 1: in a 1-ring (cut at its middle lines), 2: a 2-ring
   std::vector<char> star_centre(n_vertices_, 0);
   std::vector<StarElement> star_elements_list;
-  for (std::size_t v = 0; v < n_vertices_ && !chart.ok; ++v) {  // a chart means no star point
-    const VertexId c(v);
-    if (m.is_isolated(c) || !m.is_star(c)) continue;
-    if (m.is_boundary(c))
-      throw InvalidModel("star point " + std::to_string(v) +
-                         " lies on the boundary; boundary star points are not supported yet");
+  // (require_valid refused star points on the boundary, too close or with broken rings; a chart
+  // means there are none.)
+  for (VertexId c : chart.ok ? std::vector<VertexId>{} : interior_star_points(m)) {
     const StarRegion region = star_region(m, c);
-    auto mark = [&](FaceId f, char ring) {
-      if (star_face[f.idx()])
-        throw InvalidModel("star point " + std::to_string(v) +
-                           " is too close to another: their rings share face " +
-                           std::to_string(f.idx()) + "; refine between them");
-      star_face[f.idx()] = ring;
-    };
-    for (FaceId f : region.ring1) mark(f, 1);
-    for (FaceId f : region.ring2) mark(f, 2);
+    for (FaceId f : region.ring1) star_face[f.idx()] = 1;
+    for (FaceId f : region.ring2) star_face[f.idx()] = 2;
     auto els = star_elements(m, ts.knots(), frames, region);
     star_elements_list.insert(star_elements_list.end(), els.begin(), els.end());
-    star_centre[v] = 1;
+    star_centre[c.idx()] = 1;
   }
   for (std::size_t v = 0; v < anchors.size(); ++v)
     if (!m.is_isolated(VertexId(v)) && !anchors[v].is_defined() && !star_centre[v])
@@ -273,11 +263,6 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
       face_origin_[f] = {c.s, c.t};
     }
   }
-  for (std::size_t f = 0; f < nf; ++f)
-    if (star_face[f] && !in_domain[f])
-      throw InvalidModel("face " + std::to_string(f) +
-                         " near a star point has zero area or a floating side; the star-point "
-                         "rules need positive intervals around it");
   // A face's rectangle in its patch axes: the chart's box of it where the chart's cells index the
   // faces, else its frame's extents carried over.
   auto face_rect = [&](std::size_t f) {

@@ -10,6 +10,7 @@
 #include "loftsman/core/errors.h"
 #include "loftsman/core/format.h"
 #include "loftsman/core/tolerances.h"
+#include "loftsman/tmesh/neighbourhood.h"
 
 namespace loftsman {
 namespace {
@@ -173,24 +174,8 @@ void check_star_regions(const TMesh& m, const KnotData& k, Add& add) {
     }
     // The faces of its rings (sharing a vertex with the 1-ring) and those the rules read (sharing
     // a vertex with a ring face).
-    auto around = [&](const std::vector<FaceId>& faces) {
-      std::vector<FaceId> out;
-      std::vector<char> seen(m.n_faces(), 0);
-      for (FaceId f : faces) seen[f.idx()] = 1;
-      out = faces;
-      for (FaceId f : faces)
-        m.for_each_face_halfedge(f, [&](HalfedgeId h) {
-          m.for_each_outgoing(m.from_vertex(h), [&](HalfedgeId e) {
-            const FaceId g = m.face(e);
-            if (g.is_valid() && !seen[g.idx()]) {
-              seen[g.idx()] = 1;
-              out.push_back(g);
-            }
-          });
-        });
-      return out;
-    };
-    const std::vector<FaceId> rings = around(ring1), read = around(rings);
+    const std::vector<FaceId> rings = faces_sharing_a_vertex(m, ring1),
+                              read = faces_sharing_a_vertex(m, rings);
     std::string why;
     std::vector<VertexId> at;
     std::vector<FaceId> where;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/tmesh/neighbourhood.h"
 
 namespace loftsman {
 namespace {
@@ -191,13 +192,8 @@ int LocalColumns::find(VertexId v) const {
 }
 
 void add_rule_columns(const TMesh& mesh, FaceId f, LocalColumns& cols) {
-  mesh.for_each_face_halfedge(f, [&](HalfedgeId h) {
-    mesh.for_each_outgoing(mesh.from_vertex(h), [&](HalfedgeId e) {
-      if (mesh.is_boundary(e)) return;
-      mesh.for_each_face_halfedge(mesh.face(e),
-                                  [&](HalfedgeId g) { cols.add(mesh.from_vertex(g)); });
-    });
-  });
+  for (FaceId g : faces_sharing_a_vertex(mesh, {f}))
+    mesh.for_each_face_halfedge(g, [&](HalfedgeId h) { cols.add(mesh.from_vertex(h)); });
 }
 
 BezierRows face_rule_points(const TMesh& mesh, const KnotData& knots, const FaceFrames& frames,

@@ -1,11 +1,11 @@
 #include "loftsman/star/star_region.h"
 
 #include <algorithm>
-#include <set>
 #include <string>
 
 #include "loftsman/core/errors.h"
 #include "loftsman/star/face_rules.h"
+#include "loftsman/tmesh/neighbourhood.h"
 
 namespace loftsman {
 namespace {
@@ -68,15 +68,8 @@ StarRegion star_region(const TMesh& mesh, VertexId v) {
     r.spokes.push_back(e);
     r.ring1.push_back(mesh.face(e));
   });
-  std::set<std::uint32_t> seen;
-  for (FaceId f : r.ring1) seen.insert(f.idx());
-  for (FaceId f : r.ring1)
-    mesh.for_each_face_halfedge(f, [&](HalfedgeId h) {
-      mesh.for_each_outgoing(mesh.from_vertex(h), [&](HalfedgeId e) {
-        if (!mesh.is_boundary(e) && seen.insert(mesh.face(e).idx()).second)
-          r.ring2.push_back(mesh.face(e));
-      });
-    });
+  const std::vector<FaceId> rings = faces_sharing_a_vertex(mesh, r.ring1);
+  r.ring2.assign(rings.begin() + static_cast<std::ptrdiff_t>(r.ring1.size()), rings.end());
   return r;
 }
 
