@@ -139,6 +139,14 @@ struct RefineCliOptions {
 };
 int run_refine(const RefineCliOptions& o);
 
+struct ExtrudeCliOptions {
+  std::string model, surface, output;
+  std::vector<std::size_t> faces;           ///< places in the surface's faces array
+  std::optional<double> distance;           ///< along the surface normal
+  std::optional<std::array<double, 3>> by;  ///< a translation
+};
+int run_extrude(const ExtrudeCliOptions& o);
+
 struct DeleteCliOptions {
   std::string model, surface, output;
   std::size_t vertex = 0;

@@ -1,9 +1,10 @@
-// The editing commands: move, refine, delete (crease and merge in their own files). Each reads a
-// native model, edits one surface through the Editor gateway (check first, then do), writes the
-// model atomically (in place unless -o) and prints the control-point economy: the T-spline's
+// The editing commands: move, refine, extrude, delete (crease and merge in their own files). Each
+// reads a native model, edits one surface through the Editor gateway (check first, then do), writes
+// the model atomically (in place unless -o) and prints the control-point economy: the T-spline's
 // control points before and after, against those of the exact NURBS conversion of the result.
 
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "cli_common.h"
@@ -11,9 +12,11 @@
 #include "loftsman/core/errors.h"
 #include "loftsman/extract/nurbs.h"
 #include "loftsman/io/json_io.h"
+#include "loftsman/io_occt/cad_export.h"
 #include "loftsman/knots/analysis_suitable.h"
 #include "loftsman/ops/crease.h"
 #include "loftsman/ops/editor.h"
+#include "loftsman/ops/extrude.h"
 #include "loftsman/ops/merge.h"
 
 namespace loftsman::cli {
@@ -49,14 +52,19 @@ const std::string& EditTarget::surface_name() const {
 
 std::string EditTarget::economy() const {
   const TSpline& ts = editor_->surface();
-  std::size_t nurbs = 0;
-  for (const NurbsPatch& p : to_nurbs(ts, editor_->bezier())) nurbs += p.n_control_points();
+  // As IGES/STEP export writes them (with knots lowered where exact), like 'info'.
+  const std::size_t nurbs = exported_control_points(to_nurbs(ts, editor_->bezier()));
   std::ostringstream os;
   os << "control points " << before_ << " -> " << ts.n_control_points() << " (as NURBS: " << nurbs
      << ", T-spline/NURBS " << std::fixed;
   os.precision(2);
   os << static_cast<double>(ts.n_control_points()) / static_cast<double>(nurbs)
-     << "), analysis-suitable " << (check_analysis_suitable(ts).suitable ? "yes" : "no");
+     << "), analysis-suitable ";
+  // Analysis-suitability is a property of T-junction extensions in a chart; star points have none.
+  if (ts.mesh().has_star_points())
+    os << "n/a (star points)";
+  else
+    os << (check_analysis_suitable(ts).suitable ? "yes" : "no");
   return os.str();
 }
 
@@ -139,6 +147,27 @@ int run_refine(const RefineCliOptions& o) {
     std::cout << "\n";
   }
   std::cout << t.economy() << "\n";
+  t.write();
+  return 0;
+}
+
+int run_extrude(const ExtrudeCliOptions& o) {
+  EditTarget t(o.model, o.surface, o.output);
+  ExtrudeOptions x;
+  for (std::size_t f : o.faces) x.faces.push_back(FaceId(f));
+  if (o.by) x.by = Vec3{(*o.by)[0], (*o.by)[1], (*o.by)[2]};
+  if (o.distance) x.distance = *o.distance;
+  t.refuse_if(t.editor().check_extrude(x));
+  const ExtrudeReport r = t.editor().extrude(x);
+  std::map<int, int> valences;
+  for (VertexId v : r.star_points) ++valences[t.editor().surface().mesh().valence(v)];
+  std::cout << "extruded " << o.faces.size() << (o.faces.size() == 1 ? " face" : " faces")
+            << " of '" << t.surface_name() << "': a ring of " << r.ring_faces << " faces in "
+            << r.rows.size() << " rows; star points";
+  for (const auto& [n, count] : valences) std::cout << " " << count << " of valence " << n;
+  std::cout << "; " << r.refined << " control points added first by exact refinement (spacing "
+            << r.spacing << " round each corner)\n"
+            << t.economy() << "\n";
   t.write();
   return 0;
 }

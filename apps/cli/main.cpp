@@ -336,6 +336,31 @@ Command register_refine(CLI::App& app) {
   return {c, [o] { return run_refine(*o); }};
 }
 
+Command register_extrude(CLI::App& app) {
+  auto o = std::make_shared<ExtrudeCliOptions>();
+  auto* c = app.add_subcommand(
+      "extrude", "Lift faces off the surface, joined back by a ring of faces with star points");
+  add_edit_args(c, o->model, o->surface, o->output);
+  c->add_option("--faces", o->faces, "the faces to lift: places in the surface's faces array")
+      ->required()
+      ->type_name("F...");
+  auto* how = c->add_option_group("how far", "the displacement");
+  how->add_option("--distance", o->distance,
+                  "along the surface normal (ds x dt) at each point, model units; negative goes "
+                  "against it")
+      ->type_name("D");
+  how->add_option("--by", o->by, "a translation dx dy dz, model units")->type_name("DX DY DZ");
+  how->require_option(1);
+  c->footer(
+      "The outline's corners become star points (valence 5 and 3 at a convex corner, 3 and 5 at a\n"
+      "concave one). Round each corner the surface is first refined exactly, so every star point\n"
+      "has three rings of whole faces of one spacing; the surface elsewhere keeps its shape "
+      "except\n"
+      "where its blending functions reach the lifted points. One edit: the model is written once.\n"
+      "Needs a surface without star points so far (a global (s, t) chart for the refinement).");
+  return {c, [o] { return run_extrude(*o); }};
+}
+
 Command register_delete(CLI::App& app) {
   auto o = std::make_shared<DeleteCliOptions>();
   auto* c = app.add_subcommand("delete", "Delete a control point, refitting its neighbours");
@@ -628,14 +653,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "loftsman 0.1.0");
   // In this order in --help (a braced list is evaluated left to right).
   const std::vector<Command> commands{
-      register_info(app),      register_validate(app),   register_eval(app),
-      register_export(app),    register_import(app),     register_demo(app),
-      register_offsets(app),   register_loft(app),       register_fit(app),
-      register_move(app),      register_refine(app),     register_delete(app),
-      register_crease(app),    register_merge(app),      register_hydro(app),
-      register_sections(app),  register_lines(app),      register_curves_of_form(app),
-      register_stability(app), register_resistance(app), register_weights(app),
-      register_report(app),
+      register_info(app),           register_validate(app),  register_eval(app),
+      register_export(app),         register_import(app),    register_demo(app),
+      register_offsets(app),        register_loft(app),      register_fit(app),
+      register_move(app),           register_refine(app),    register_extrude(app),
+      register_delete(app),         register_crease(app),    register_merge(app),
+      register_hydro(app),          register_sections(app),  register_lines(app),
+      register_curves_of_form(app), register_stability(app), register_resistance(app),
+      register_weights(app),        register_report(app),
   };
   // After the subcommands, which would otherwise inherit it.
   app.footer("Run 'loftsman COMMAND --help' for the options of a command.");

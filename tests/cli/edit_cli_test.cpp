@@ -1,5 +1,5 @@
-// End-to-end tests of the editing commands (move, refine, delete, crease, merge) on the built
-// binary: exit codes, what they print, and what they write.
+// End-to-end tests of the editing commands (move, refine, extrude, delete, crease, merge) on the
+// built binary: exit codes, what they print, and what they write.
 
 #include <gtest/gtest.h>
 
@@ -238,6 +238,35 @@ TEST_F(Cli, ControlPointEconomyOnTheS60Nurbs) {
   std::printf("s60 face_1, a partial chine: T-spline +%zu, NURBS +%zu\n", chine.n_control_points() - 972,
               nurbs_points(chine) - 972);
   EXPECT_LT(chine.n_control_points() - 972, nurbs_points(chine) - 972);
+}
+
+TEST_F(Cli, ExtrudeMakesStarPointsAndRefusesWithAReason) {
+  const std::string model = demo_file(), out = path("extruded.tspline.json");
+  const Result r =
+      run("extrude " + quote(model) + " --surface hull --faces 60 --distance 0.2 -o " + quote(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("star points 4 of valence 3 4 of valence 5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("analysis-suitable n/a (star points)"), std::string::npos) << r.out;
+  const Model extruded = read_model(out);
+  const TSpline& hull = hull_of(extruded);
+  EXPECT_TRUE(is_valid(validate(hull)));
+  int stars = 0;
+  for (std::size_t v = 0; v < hull.n_control_points(); ++v)
+    stars += hull.mesh().is_star(VertexId(v));
+  EXPECT_EQ(stars, 8);
+  // The result exports as one sewn shell.
+  const Result step = run("export " + quote(out) + " --surface hull -o " + quote(path("e.step")));
+  ASSERT_EQ(step.code, 0) << step.err;
+  EXPECT_NE(step.out.find("1 sewn shell"), std::string::npos) << step.out;
+  // Refusals: a face on the outline, a second extrusion, no displacement (usage).
+  expect_one_line_error(
+      run("extrude " + quote(model) + " --surface hull --faces 40 --distance 0.2 -o " +
+          quote(path("x.tspline.json"))),
+      model);
+  const Result again = run("extrude " + quote(out) + " --surface hull --faces 0 --by 0 0 1");
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.err.find("already has star points"), std::string::npos) << again.err;
+  expect_usage_error(run("extrude " + quote(model) + " --surface hull --faces 60"));
 }
 
 }  // namespace

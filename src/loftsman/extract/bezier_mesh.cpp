@@ -222,6 +222,7 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
   // (star/star_region.h), as dense rows; elsewhere the functions are extracted as usual.
   std::vector<char> star_face(nf, 0);  // 1: in a 1-ring (cut at its middle lines), 2: a 2-ring
   std::vector<char> star_centre(n_vertices_, 0);
+  std::vector<VertexId> ring_star(nf);  // the star point whose rings hold the face
   std::vector<StarElement> star_elements_list;
   // (require_valid refused star points on the boundary, too close or with broken rings; a chart
   // means there are none.)
@@ -232,7 +233,21 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     auto els = star_elements(m, ts.knots(), frames, region);
     star_elements_list.insert(star_elements_list.end(), els.begin(), els.end());
     star_centre[c.idx()] = 1;
+    for (FaceId f : region.ring1) ring_star[f.idx()] = c;
+    for (FaceId f : region.ring2) ring_star[f.idx()] = c;
   }
+  // The control points the star layer writes each ring face over; any other function reaching
+  // into a ring face (a ring too close to where rows of the T-mesh end: those rows' blending
+  // functions span the star point's grid without being part of it) breaks the construction.
+  std::vector<std::vector<std::uint32_t>> ring_vertices(star_elements_list.empty() ? 0 : nf);
+  for (const StarElement& se : star_elements_list)
+    for (VertexId v : se.vertices) ring_vertices[se.face.idx()].push_back(v.idx());
+  for (auto& vs : ring_vertices) {
+    std::sort(vs.begin(), vs.end());
+    vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+  }
+  constexpr std::uint64_t kNoIntruder = std::numeric_limits<std::uint64_t>::max();
+  std::atomic<std::uint64_t> intruder{kNoIntruder};  // (vertex << 32) | face, the first found
   for (std::size_t v = 0; v < anchors.size(); ++v)
     if (!m.is_isolated(VertexId(v)) && !anchors[v].is_defined() && !star_centre[v])
       throw InvalidModel(
@@ -381,11 +396,20 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     const AnchorKnots& a = anchors[v];
     // Through a star point's rings only where they touch the anchor: the way out from it, not
     // round the star point (support_walk.h).
-    auto enter = [&](FaceId g) {
+    auto enter = [&](FaceId g, const FrameMap& to_g) {
       if (!star_face[g.idx()]) return true;
       bool touches = false;
       m.for_each_face_halfedge(
           g, [&](HalfedgeId h) { touches = touches || m.from_vertex(h) == VertexId(v); });
+      // A function the star layer does not write over a ring face must not reach into it.
+      if (!touches &&
+          !std::binary_search(ring_vertices[g.idx()].begin(), ring_vertices[g.idx()].end(),
+                              static_cast<std::uint32_t>(v)) &&
+          face_meet(map_knots(a, to_g).support(), frames.size[g.idx()], frames.tolerance) ==
+              FaceMeet::kArea) {
+        std::uint64_t none = kNoIntruder;
+        intruder.compare_exchange_strong(none, (static_cast<std::uint64_t>(v) << 32) | g.idx());
+      }
       return touches;
     };
     sc.walker->for_each_face(
@@ -483,6 +507,19 @@ void BezierMesh::build(const TSpline& ts, const BezierMesh* previous, const TSpl
     std::sort(blocks.begin(), blocks.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
     for (auto& b : blocks) parts.push_back(std::move(b.second));
+    if (const std::uint64_t x = intruder.load(); x != kNoIntruder) {
+      const auto v = static_cast<std::uint32_t>(x >> 32), g = static_cast<std::uint32_t>(x);
+      throw InvalidModel(
+          std::string("star point ")
+              .append(std::to_string(ring_star[g].idx()))
+              .append(": the blending function of vertex ")
+              .append(std::to_string(v))
+              .append(" reaches into its rings (face ")
+              .append(std::to_string(g))
+              .append(") from outside them, past the end of a row of control points near it; "
+                      "the star-point construction needs every function there to be one of its "
+                      "grid's: refine so that the rows round the star point run further out"));
+    }
     // The D-patch splits every 1-ring face at its middle lines.
     std::vector<Segment> halves;
     for (std::size_t f = 0; f < nf; ++f) {

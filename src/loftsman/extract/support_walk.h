@@ -87,13 +87,14 @@ class SupportWalker {
 
   /// Calls visit(face, anchor_to_face) for every face the support of the defined anchor a
   /// overlaps with positive area, where anchor_to_face maps the anchor's frame into the face's.
-  /// The walk goes only through faces for which enter(face) holds (and the anchor's own): near a
-  /// star point the frames carried round it do not close up, so a walk must not wind round it.
+  /// The walk goes only through faces for which enter(face, anchor_to_face) holds (and the
+  /// anchor's own): near a star point the frames carried round it do not close up, so a walk must
+  /// not wind round it. enter is asked about every face next to one entered.
   template <class Visit, class Enter>
   void for_each_face(const AnchorKnots& a, Visit&& visit, Enter&& enter);
   template <class Visit>
   void for_each_face(const AnchorKnots& a, Visit&& visit) {
-    for_each_face(a, visit, [](FaceId) { return true; });
+    for_each_face(a, visit, [](FaceId, const FrameMap&) { return true; });
   }
 
  private:
@@ -126,9 +127,10 @@ void SupportWalker::for_each_face(const AnchorKnots& a, Visit&& visit, Enter&& e
       visit(g, m);
     mesh_.for_each_face_halfedge(g, [&](HalfedgeId h) {
       const FaceId n = mesh_.face(TMesh::opposite(h));
-      if (!n.is_valid() || stamp_[n.idx()] == walk_ || !enter(n)) return;
-      stamp_[n.idx()] = walk_;
+      if (!n.is_valid() || stamp_[n.idx()] == walk_) return;
       const FrameMap mn = m.then(frame_across(mesh_, frames_, h));
+      if (!enter(n, mn)) return;
+      stamp_[n.idx()] = walk_;
       if (face_meet(mn.apply(support), frames_.size[n.idx()], frames_.tolerance) == FaceMeet::kNone)
         return;
       map_[n.idx()] = mn;

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/extract/bezier_mesh.h"
 #include "loftsman/knots/validate.h"
 
 namespace loftsman {
@@ -88,9 +89,18 @@ std::vector<SurfaceReport> validate(const Model& m) {
   }
   if (!model_report.violations.empty()) out.push_back(std::move(model_report));
 
-  for (std::size_t i = 0; i < m.surfaces.size(); ++i)
-    out.push_back(
-        {m.surfaces[i].name, loftsman::validate(m.surfaces[i].surface), static_cast<int>(i)});
+  for (std::size_t i = 0; i < m.surfaces.size(); ++i) {
+    const TSpline& ts = m.surfaces[i].surface;
+    std::vector<Violation> vs = loftsman::validate(ts);
+    // What only the extraction finds on a surface with star points: a blending function from
+    // outside a star point's rings reaching into them.
+    if (is_valid(vs) && ts.mesh().has_star_points()) try {
+        const BezierMesh check(ts);
+      } catch (const InvalidModel& e) {
+        vs.push_back({ViolationKind::kStarRegion, Severity::kError, e.what(), {}, {}, {}});
+      }
+    out.push_back({m.surfaces[i].name, std::move(vs), static_cast<int>(i)});
+  }
   return out;
 }
 

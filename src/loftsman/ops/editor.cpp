@@ -98,6 +98,20 @@ MergeReport Editor::merge(DomainSide mine, const TSpline& other, DomainSide thei
   return rep;
 }
 
+std::string Editor::check_extrude(const ExtrudeOptions& options) const {
+  return loftsman::check_extrude(surface_, options);
+}
+
+ExtrudeReport Editor::extrude(const ExtrudeOptions& options) {
+  ExtrudeReport rep;
+  TSpline next = loftsman::extrude(surface_, options, &rep);
+  topology(std::move(next),
+           "extrude " + std::to_string(options.faces.size()) +
+               (options.faces.size() == 1 ? " face" : " faces"),
+           true);
+  return rep;
+}
+
 void Editor::replace(TSpline edited, const std::string& what, bool ids_stable) {
   topology(std::move(edited), what, ids_stable);
 }

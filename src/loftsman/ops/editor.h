@@ -13,6 +13,7 @@
 #include "loftsman/extract/bezier_mesh.h"
 #include "loftsman/ops/crease.h"
 #include "loftsman/ops/delete.h"
+#include "loftsman/ops/extrude.h"
 #include "loftsman/ops/merge.h"
 #include "loftsman/ops/refine.h"
 
@@ -20,7 +21,8 @@ namespace loftsman {
 
 class Editor {
  public:
-  /// \throw InvalidModel if the surface cannot be extracted (invalid, star points).
+  /// \throw InvalidModel if the surface cannot be extracted (invalid, or star points whose
+  /// construction's preconditions fail).
   explicit Editor(TSpline surface);
 
   const TSpline& surface() const { return surface_; }
@@ -47,6 +49,9 @@ class Editor {
                           const MergeOptions& options = {}) const;
   MergeReport merge(DomainSide mine, const TSpline& other, DomainSide theirs,
                     const MergeOptions& options = {});
+
+  std::string check_extrude(const ExtrudeOptions& options) const;
+  ExtrudeReport extrude(const ExtrudeOptions& options);
 
   /// Any other edit made by a free function of ops/: `edited` replaces the surface. `ids_stable`
   /// says old vertex ids keep their meaning (new ones appended), so the cache is rebuilt only where

@@ -75,10 +75,10 @@ class TopologyEdit {
   /// Why edge a-b cannot be removed (not an interior edge, or the two faces beside it would not
   /// form a rectangle: a or b is not a corner of both), or empty.
   std::string check_remove_edge(VertexId a, VertexId b) const;
-  /// Removes edge a-b, merging the faces beside it. 	hrow InvalidInput with the reason.
+  /// Removes edge a-b, merging the faces beside it. \throw InvalidInput with the reason.
   void remove_edge(VertexId a, VertexId b);
   /// Removes a vertex with two collinear edges (not a corner of its faces), joining the edges into
-  /// one with the sum of their intervals. 	hrow InvalidInput if v is not such a vertex.
+  /// one with the sum of their intervals. \throw InvalidInput if v is not such a vertex.
   void dissolve(VertexId v);
   /// True if v has exactly two edges along one knot line and is no face's corner.
   bool is_dissolvable(VertexId v) const;

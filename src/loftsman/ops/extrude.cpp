@@ -1,0 +1,402 @@
+#include "loftsman/ops/extrude.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "loftsman/core/errors.h"
+#include "loftsman/eval/evaluator.h"
+#include "loftsman/extract/bezier_mesh.h"
+#include "loftsman/knots/builders.h"
+#include "loftsman/knots/validate.h"
+#include "loftsman/ops/refine.h"
+
+namespace loftsman {
+namespace {
+
+std::string fname(FaceId f) {
+  return "face " + std::to_string(f.idx());
+}
+std::string vname(VertexId v) {
+  return "vertex " + std::to_string(v.idx());
+}
+
+// The selection round vertex v: the quarter turns its faces make there (a corner 1, a side 2)
+// and how many separate fans of them there are.
+struct Fan {
+  int turns = 0;
+  int runs = 0;
+};
+
+Fan fan_at(const TMesh& m, VertexId v, const std::vector<char>& selected) {
+  Fan fan;
+  std::vector<char> in;
+  m.for_each_outgoing(v, [&](HalfedgeId h) {
+    const FaceId f = m.face(h);
+    const bool s = f.is_valid() && selected[f.idx()] != 0;
+    if (s) fan.turns += m.starts_at_corner(h) ? 1 : 2;
+    in.push_back(s ? 1 : 0);
+  });
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (in[i] && !in[(i + in.size() - 1) % in.size()]) ++fan.runs;
+  return fan;
+}
+
+// The vertices of the selected faces, each once.
+std::vector<VertexId> vertices_of(const TMesh& m, const std::vector<char>& selected) {
+  std::vector<char> seen(m.n_vertices(), 0);
+  std::vector<VertexId> out;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) {
+    if (!selected[f]) continue;
+    m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
+      const VertexId v = m.from_vertex(h);
+      if (!seen[v.idx()]) out.push_back(v);
+      seen[v.idx()] = 1;
+    });
+  }
+  return out;
+}
+
+// Row intervals of the ring: h next to both outlines (the star points' edges), doubling towards
+// the middle up to the outline's typical interval, the rest in equal rows; at least four rows, so
+// that the star points below and above are four faces apart.
+std::vector<double> ring_rows(double h, double height, double typical) {
+  if (!(height > 4 * h)) return {h, h, h, h};
+  std::vector<double> lo{h};
+  double sum = h;
+  while (2 * lo.back() <= typical && 2 * (sum + 2 * lo.back()) + 2 * lo.back() <= height) {
+    lo.push_back(2 * lo.back());
+    sum += lo.back();
+  }
+  const double rest = height - 2 * sum;
+  std::size_t m = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::lround(rest / std::max(typical, lo.back()))));
+  if (2 * lo.size() + m < 4) m = 4 - 2 * lo.size();
+  std::vector<double> rows = lo;
+  rows.insert(rows.end(), m, rest / static_cast<double>(m));
+  rows.insert(rows.end(), lo.rbegin(), lo.rend());
+  return rows;
+}
+
+struct Plan {
+  std::string why;
+  TSpline result;
+  ExtrudeReport report;
+};
+
+// Checks the request on the surface as given: the reason it cannot be extruded, or empty. Fills
+// `selected` and the outline's corners.
+std::string check_request(const TSpline& ts, const ExtrudeOptions& o, std::vector<char>& selected,
+                          std::vector<VertexId>& corners) {
+  const TMesh& m = ts.mesh();
+  if (o.faces.empty()) return "give at least one face to extrude";
+  if (o.by) {
+    const Vec3& d = *o.by;
+    if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z))
+      return "the displacement is not finite";
+    if (norm(d) == 0) return "the displacement is zero";
+  } else if (!std::isfinite(o.distance) || o.distance == 0) {
+    return "the distance must be a finite number other than 0 (negative goes against the "
+           "normal)";
+  }
+  if (m.has_star_points())
+    return "the surface already has star points; extrusion needs a global (s, t) chart so far, "
+           "so extrude everything on the surface before its first star point";
+  const ParameterizationResult& pr = ts.parameterization_result();
+  if (!pr.ok)
+    return "extrusion needs a global (s, t) chart, and this surface has none: " +
+           (pr.problems.empty() ? std::string("no reason given") : pr.problems.front().message);
+  for (const Violation& v : validate(ts))
+    if (v.severity == Severity::kError) return "the surface is not valid: " + v.message;
+  const Parameterization& p = pr.param;
+  selected.assign(m.n_faces(), 0);
+  for (FaceId f : o.faces) {
+    if (f.idx() >= m.n_faces())
+      return "there is no " + fname(f) + " (the surface has " + std::to_string(m.n_faces()) +
+             " faces)";
+    if (selected[f.idx()]) return fname(f) + " is given twice";
+    if (!p.face_in_domain[f.idx()])
+      return fname(f) + " is not part of the surface (zero area, or on a floating boundary)";
+    const ParamBox& b = p.face_box[f.idx()];
+    const ParamBox& d = p.domain;
+    if (b.s0 <= d.s0 + p.s_tolerance || b.s1 >= d.s1 - p.s_tolerance ||
+        b.t0 <= d.t0 + p.t_tolerance || b.t1 >= d.t1 - p.t_tolerance)
+      return fname(f) +
+             " lies on the surface's outline: extrude faces that lie inside the "
+             "surface";
+    selected[f.idx()] = 1;
+  }
+  for (VertexId v : vertices_of(m, selected)) {
+    if (m.is_boundary(v))
+      return "the selection touches the surface's outline at " + vname(v) +
+             ": extrude faces that lie inside the surface";
+    const Fan fan = fan_at(m, v, selected);
+    if (fan.runs > 1)
+      return "the selected faces meet only at a corner at " + vname(v) +
+             ": the lifted surface would pinch there; select the faces between them too, or "
+             "extrude them one at a time";
+    if (fan.turns == 1 || fan.turns == 3) corners.push_back(v);
+  }
+  return {};
+}
+
+// A corner of the selection and how far the faces it touches reach from it: along -s, +s, -t,
+// +t (the distance to the farthest far side on that side).
+struct Corner {
+  VertexId v;
+  std::array<double, 4> reach{};
+};
+
+// The spacing h round the corners: an eighth of the nearest knot line of a face a corner
+// touches, so that each corner's grid of h (lines at up to 3h from it) lies inside those faces
+// with room to spare.
+std::string corner_spacing(const TSpline& ts, std::vector<Corner>& corners, double& h) {
+  const TMesh& m = ts.mesh();
+  const Parameterization& p = ts.parameterization();
+  const double tol = std::max(p.s_tolerance, p.t_tolerance);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (Corner& c : corners) {
+    const Param pc = p.param(c.v);
+    std::string why;
+    m.for_each_outgoing(c.v, [&](HalfedgeId e) {
+      const FaceId f = m.face(e);
+      const ParamBox& b = p.face_box[f.idx()];
+      if (b.s1 - b.s0 <= tol || b.t1 - b.t0 <= tol) {
+        why = "the selection's corner at " + vname(c.v) + " touches " + fname(f) +
+              ", which has zero width (a crease or chine row): star points need whole faces "
+              "round them, so move the selection off the crease";
+        return false;
+      }
+      const std::array<double, 4> d{pc.s - b.s0, b.s1 - pc.s, pc.t - b.t0, b.t1 - pc.t};
+      for (int k = 0; k < 4; ++k) {
+        if (d[k] > tol) nearest = std::min(nearest, d[k]);
+        c.reach[k] = std::max(c.reach[k], d[k]);
+      }
+      return true;
+    });
+    if (!why.empty()) return why;
+  }
+  h = nearest / 8;
+  return {};
+}
+
+// The knot lines of each corner's grid: the lines at 0, +-h, +-2h and +-3h from it both ways.
+// Each runs across the faces the corner touches and on into the next faces beyond them. Lines
+// ending any nearer would leave blending functions of the vertices beyond, whose rays pass the
+// lines' ends, reaching into the star point's rings, where the star layer assumes a tensor grid.
+std::vector<KnotLine> corner_lines(const Parameterization& p, const std::vector<Corner>& corners,
+                                   double h, ExtrudeOptions::Grid grid) {
+  std::vector<KnotLine> lines;
+  const ParamBox& dom = p.domain;
+  for (const Corner& c : corners) {
+    const Param pc = p.param(c.v);
+    // Into the next faces (by h / 2 past the far sides of the corner's own), or, for a test of
+    // the star layer's check, only across the corner's own faces.
+    const double on = grid == ExtrudeOptions::Grid::kIntoNextFaces ? 1 : 0;
+    const double s0 = std::max(dom.s0, pc.s - on * c.reach[0] - 3.5 * h),
+                 s1 = std::min(dom.s1, pc.s + on * c.reach[1] + 3.5 * h),
+                 t0 = std::max(dom.t0, pc.t - on * c.reach[2] - 3.5 * h),
+                 t1 = std::min(dom.t1, pc.t + on * c.reach[3] + 3.5 * h);
+    for (int j = -3; j <= 3; ++j) {
+      lines.push_back({true, pc.s + j * h, t0, t1});
+      lines.push_back({false, pc.t + j * h, s0, s1});
+    }
+  }
+  return lines;
+}
+
+Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
+  Plan out;
+  std::vector<char> picked;
+  std::vector<VertexId> corner_ids;
+  out.why = check_request(ts, o, picked, corner_ids);
+  if (!out.why.empty()) return out;
+  std::vector<Corner> corners;
+  for (VertexId v : corner_ids) corners.push_back({v, {}});
+  double h = 0;
+  out.why = corner_spacing(ts, corners, h);
+  if (!out.why.empty()) return out;
+
+  // 1. Refine exactly round the corners (old ids stay, the chart's coordinates too).
+  TSpline fine;
+  RefineReport rr;
+  try {
+    fine = corners.empty()
+               ? ts
+               : refine(ts, corner_lines(ts.parameterization(), corners, h, o.grid), {}, &rr);
+  } catch (const Error& e) {
+    out.why = std::string("the refinement round the selection's corners failed: ") + e.what();
+    return out;
+  }
+  const TMesh& m = fine.mesh();
+  const Parameterization& p = fine.parameterization();
+
+  // 2. The selection on the refined mesh: the faces inside a selected face.
+  const Parameterization& p0 = ts.parameterization();
+  std::vector<ParamBox> boxes;
+  for (FaceId f : o.faces) boxes.push_back(p0.face_box[f.idx()]);
+  std::vector<char> selected(m.n_faces(), 0);
+  for (std::size_t g = 0; g < m.n_faces(); ++g) {
+    const ParamBox& b = p.face_box[g];
+    const Param mid{0.5 * (b.s0 + b.s1), 0.5 * (b.t0 + b.t1)};
+    for (const ParamBox& box : boxes)
+      if (box.contains(mid)) {
+        selected[g] = 1;
+        break;
+      }
+  }
+
+  // 3. The outline: halfedges of selected faces with an unselected face across, one leaving
+  // each outline vertex (the selection does not pinch).
+  std::vector<HalfedgeId> outline;
+  std::vector<char> on_outline(m.n_vertices(), 0);
+  for (std::size_t g = 0; g < m.n_faces(); ++g) {
+    if (!selected[g]) continue;
+    m.for_each_face_halfedge(FaceId(g), [&](HalfedgeId e) {
+      const FaceId across = m.face(TMesh::opposite(e));
+      if (across.is_valid() && selected[across.idx()]) return;
+      outline.push_back(e);
+      on_outline[m.from_vertex(e).idx()] = 1;
+    });
+  }
+  const std::vector<VertexId> lifted_old = vertices_of(m, selected);
+
+  // 4. Where each lifted control point goes.
+  std::vector<Vec3> offset(m.n_vertices(), Vec3{});
+  if (o.by) {
+    for (VertexId v : lifted_old) offset[v.idx()] = *o.by;
+  } else {
+    const DirectEvaluator ev(fine);
+    for (VertexId v : lifted_old) {
+      const SurfacePoint sp = ev.evaluate(p.domain.snap_in(p.param(v), 1e-12));
+      if (!sp.regular) {
+        out.why = "the surface has no normal at the knot coordinates of " + vname(v) +
+                  "; give the displacement with --by instead";
+        return out;
+      }
+      offset[v.idx()] = sp.normal.as_vec() * o.distance;
+    }
+  }
+
+  // 5. The ring's rows: parameter height in proportion to the outline's, as a length.
+  double length = 0, knots = 0, lift = 0;
+  for (HalfedgeId e : outline) {
+    length += distance(fine.point(m.from_vertex(e)), fine.point(m.to_vertex(e)));
+    knots += fine.knots().interval(TMesh::edge(e));
+    lift += norm(offset[m.from_vertex(e).idx()]);
+  }
+  const double per_length = length > 0 ? knots / length : 1;
+  const std::vector<double> rows =
+      ring_rows(h, lift / static_cast<double>(outline.size()) * per_length,
+                knots / static_cast<double>(outline.size()));
+  const std::size_t k = rows.size();
+  std::vector<double> height(k + 1, 0.0);
+  for (std::size_t r = 0; r < k; ++r) height[r + 1] = height[r] + rows[r];
+
+  // 6. The new control points: rows 1..k of every outline vertex (row k is its lifted copy).
+  FaceList list;
+  list.points = fine.points();
+  list.weights = fine.weights();
+  list.origin = fine.knots().origin;
+  std::vector<std::vector<VertexId>> row(m.n_vertices());
+  for (std::size_t r = 1; r <= k; ++r)
+    for (HalfedgeId e : outline) {
+      const VertexId v = m.from_vertex(e);
+      if (row[v.idx()].empty()) row[v.idx()].push_back(v);
+      row[v.idx()].push_back(VertexId(list.points.size()));
+      list.points.push_back(fine.point(v) + offset[v.idx()] * (height[r] / height[k]));
+      list.weights.push_back(fine.weight(v));
+    }
+  auto top = [&](VertexId v) { return on_outline[v.idx()] ? row[v.idx()][k] : v; };
+  for (VertexId v : lifted_old)
+    if (!on_outline[v.idx()]) list.points[v.idx()] = fine.point(v) + offset[v.idx()];
+
+  // 7. Faces: the unselected ones as they were, the selected ones on the lifted copy, the ring.
+  for (std::size_t g = 0; g < m.n_faces(); ++g) {
+    FaceLoop loop;
+    m.for_each_face_halfedge(FaceId(g), [&](HalfedgeId e) {
+      if (m.starts_at_corner(e)) loop.corners.push_back(static_cast<int>(loop.loop.size()));
+      const VertexId v = m.from_vertex(e);
+      loop.loop.push_back(selected[g] ? top(v) : v);
+    });
+    list.faces.push_back(std::move(loop));
+  }
+  for (HalfedgeId e : outline) {
+    const auto &a = row[m.from_vertex(e).idx()], &b = row[m.to_vertex(e).idx()];
+    for (std::size_t r = 0; r < k; ++r)
+      list.faces.push_back({{a[r], b[r], b[r + 1], a[r + 1]}, {}});
+  }
+
+  // 8. Knot intervals: the old edges (lifted with their faces), the outline's copies, the
+  // ring's rows.
+  for (std::size_t i = 0; i < m.n_edges(); ++i) {
+    const EdgeId ed(i);
+    const HalfedgeId e = TMesh::halfedge(ed, 0);
+    const VertexId a = m.from_vertex(e), b = m.to_vertex(e);
+    const double d = fine.knots().interval(ed);
+    const FaceId f0 = m.face(e), f1 = m.face(TMesh::opposite(e));
+    const bool s0 = f0.is_valid() && selected[f0.idx()], s1 = f1.is_valid() && selected[f1.idx()];
+    if (s0 && s1) {
+      list.intervals.push_back({top(a), top(b), d});
+    } else {
+      list.intervals.push_back({a, b, d});
+      if (s0 != s1)
+        for (std::size_t r = 1; r <= k; ++r)
+          list.intervals.push_back({row[a.idx()][r], row[b.idx()][r], d});
+    }
+    if (m.is_boundary(ed)) list.phantoms.push_back({a, b, fine.knots().phantom(ed)});
+  }
+  for (HalfedgeId e : outline) {
+    const auto& a = row[m.from_vertex(e).idx()];
+    for (std::size_t r = 0; r < k; ++r) list.intervals.push_back({a[r], a[r + 1], rows[r]});
+  }
+
+  try {
+    out.result = tspline_from_face_list(list);
+  } catch (const Error& e) {
+    out.why = std::string("the extruded mesh could not be built: ") + e.what();
+    return out;
+  }
+  for (const Violation& v : validate(out.result))
+    if (v.severity == Severity::kError) {
+      out.why = "the extruded surface would break a rule, so nothing was changed: " + v.message;
+      return out;
+    }
+  try {
+    const BezierMesh check(out.result);
+  } catch (const Error& e) {
+    out.why =
+        std::string("the extruded surface would break a rule, so nothing was changed: ") + e.what();
+    return out;
+  }
+
+  ExtrudeReport& rep = out.report;
+  rep.points_before = ts.n_control_points();
+  rep.points_after = out.result.n_control_points();
+  rep.refined = fine.n_control_points() - ts.n_control_points();
+  rep.spacing = h;
+  rep.rows = rows;
+  rep.ring_faces = outline.size() * k;
+  for (VertexId v : lifted_old) rep.lifted.push_back(top(v));
+  std::sort(rep.lifted.begin(), rep.lifted.end());
+  const TMesh& rm = out.result.mesh();
+  for (std::size_t v = 0; v < rm.n_vertices(); ++v)
+    if (rm.is_star(VertexId(v))) rep.star_points.push_back(VertexId(v));
+  return out;
+}
+
+}  // namespace
+
+std::string check_extrude(const TSpline& ts, const ExtrudeOptions& options) {
+  return plan(ts, options).why;
+}
+
+TSpline extrude(const TSpline& ts, const ExtrudeOptions& options, ExtrudeReport* report) {
+  Plan pl = plan(ts, options);
+  if (!pl.why.empty()) throw InvalidInput(pl.why);
+  if (report) *report = std::move(pl.report);
+  return std::move(pl.result);
+}
+
+}  // namespace loftsman
