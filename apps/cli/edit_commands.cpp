@@ -167,7 +167,9 @@ int run_extrude(const ExtrudeCliOptions& o) {
   for (const auto& [n, count] : valences) std::cout << " " << count << " of valence " << n;
   std::cout << "; " << r.refined << " control points added first by exact refinement (spacing "
             << r.spacing << " round each corner)\n"
-            << t.economy() << "\n";
+            << "lifted faces (extrude them again with --faces):";
+  for (FaceId f : r.lifted_faces) std::cout << " " << f.idx();
+  std::cout << "\n" << t.economy() << "\n";
   t.write();
   return 0;
 }

@@ -357,7 +357,8 @@ Command register_extrude(CLI::App& app) {
       "has three rings of whole faces of one spacing; the surface elsewhere keeps its shape "
       "except\n"
       "where its blending functions reach the lifted points. One edit: the model is written once.\n"
-      "Needs a surface without star points so far (a global (s, t) chart for the refinement).");
+      "On a surface with star points (no global chart to refine in) only selections whose corners\n"
+      "need no refinement: the whole top of an earlier extrusion, whose faces extrude prints.");
   return {c, [o] { return run_extrude(*o); }};
 }
 

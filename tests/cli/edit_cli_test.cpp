@@ -263,9 +263,20 @@ TEST_F(Cli, ExtrudeMakesStarPointsAndRefusesWithAReason) {
       run("extrude " + quote(model) + " --surface hull --faces 40 --distance 0.2 -o " +
           quote(path("x.tspline.json"))),
       model);
-  const Result again = run("extrude " + quote(out) + " --surface hull --faces 0 --by 0 0 1");
-  EXPECT_EQ(again.code, 1);
-  EXPECT_NE(again.err.find("already has star points"), std::string::npos) << again.err;
+  // The whole top extrudes again (its corners carry their grid); one face of it does not.
+  const std::string key = "lifted faces (extrude them again with --faces):";
+  const std::size_t at = r.out.find(key);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string top = r.out.substr(at + key.size(), r.out.find('\n', at) - at - key.size());
+  const Result again = run("extrude " + quote(out) + " --surface hull --faces" + top +
+                           " --by 0 0.1 0 -o " + quote(path("twice.tspline.json")));
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("star points 4 of valence 3 4 of valence 5"), std::string::npos)
+      << again.out;
+  const std::string first = top.substr(0, top.find(' ', 1));
+  expect_one_line_error(run("extrude " + quote(out) + " --surface hull --faces" + first +
+                            " --by 0 0.1 0 -o " + quote(path("y.tspline.json"))),
+                        out);
   expect_usage_error(run("extrude " + quote(model) + " --surface hull --faces 60"));
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/core/format.h"
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/eval/surface_evaluator.h"
 #include "loftsman/eval/tessellate.h"
@@ -112,54 +113,16 @@ class ExtrudeSurface : public ::testing::TestWithParam<Case> {
   }
 };
 
-// The normal of element e's patch at (u, v), from the patch less its first point: near a star
-// point, where the D-patch's first derivatives vanish, the differences of points far from the
-// origin would lose digits to the coordinates' size instead of the patch's.
-Eigen::Vector3d normal_at(const BezierMesh& bm, std::uint32_t e, double u, double v) {
-  const BezierElement el = bm.element(e);
-  const Point3 o = el.patch[0].project();
-  const Bernstein3 bu = bernstein3(u), bv = bernstein3(v);
-  Eigen::Vector4d x = Eigen::Vector4d::Zero(), xu = x, xv = x;  // (w (P - o), w) and derivatives
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) {
-      const HPoint& q = el.patch[static_cast<std::size_t>(i + 4 * j)];
-      const Vec3 d = q.project() - o;
-      const Eigen::Vector4d h(q.w * d.x, q.w * d.y, q.w * d.z, q.w);
-      x += bu.b[i] * bv.b[j] * h;
-      xu += bu.d1[i] * bv.b[j] * h;
-      xv += bu.b[i] * bv.d1[j] * h;
-    }
-  const Eigen::Vector3d p = x.head<3>() / x[3];
-  const Eigen::Vector3d du = (xu.head<3>() - p * xu[3]) / x[3],
-                        dv = (xv.head<3>() - p * xv[3]) / x[3];
-  return du.cross(dv).normalized();
-}
-
-// Normals agree across every element side at 50 points of each shared piece (the D-patch is G1
-// at the star points, the rest C2 or C1), the sides meet, the tessellation is watertight, and at
-// every star point the normals of all the faces round it are one. Close to a star point the
-// patches' first derivatives vanish and the normal is ill-conditioned: rounding in the Bezier
-// points then turns it by an angle growing as 1 / r^2 at r element sides from the star point
-// (measured on these surfaces: 8e-8 at r = 1e-3, 6e-10 at 1e-2, 6e-11 at 2e-2, 3e-12 at 5e-2).
-// Beyond r = 0.05 the angle must be below 1e-10; nearer, the product angle * r^2 below 1e-12,
-// which a discontinuity of the tangent plane (an angle not shrinking with r) cannot meet.
-TEST_P(ExtrudeSurface, IsG1EverywhereAndWatertight) {
-  const TSpline ts = sheet();
-  ExtrudeReport rep;
-  const TSpline out = extruded(ts, &rep);
+// Normals agree across every element side at 50 points of each shared piece to 1e-10 rad (the
+// D-patch is G1 at the star points, the rest C2 or C1), the sides meet, the tessellation is
+// watertight, and at every star point the normals of all the faces round it are one.
+void expect_g1_and_watertight(const TSpline& out, const std::vector<VertexId>& star_points) {
   const BezierMesh bm(out);
   const SurfaceEvaluator ev(bm);
   const FaceFrames& frames = out.face_frames();
-  std::vector<Point3> stars;
-  for (VertexId v : rep.star_points) {
-    const HalfedgeId h = out.mesh().halfedge(v);
-    stars.push_back(ev.point(*bm.locate_in_face(out.mesh().face(h), frames.at(h))));
-  }
-  double worst = 0, worst_near = 0;
+  double worst = 0;
   std::size_t pieces = 0;
   for (std::size_t e = 0; e < bm.n_elements(); ++e) {
-    const auto& patch = bm.element(e).patch;
-    const double size = distance(patch[0].project(), patch[15].project());
     for (int k = 0; k < 4; ++k)
       for (const SideNeighbour& n : bm.neighbours(e, k)) {
         ++pieces;
@@ -167,22 +130,14 @@ TEST_P(ExtrudeSurface, IsG1EverywhereAndWatertight) {
           const double x = n.from + (q + 0.5) / 50 * (n.to - n.from);
           const auto a = side_point(k, x), b = side_point(n.side, n.theirs(x));
           const auto ue = static_cast<std::uint32_t>(e);
-          const Eigen::Vector3d na = normal_at(bm, ue, a[0], a[1]),
-                                nb = normal_at(bm, n.element, b[0], b[1]);
-          const double ang = std::atan2(na.cross(nb).norm(), na.dot(nb));
-          const Point3 at = ev.point(SurfaceLocation(ue, a[0], a[1]));
-          double r = std::numeric_limits<double>::infinity();
-          for (const Point3& c : stars) r = std::min(r, distance(at, c) / size);
-          if (r >= 0.05)
-            worst = std::max(worst, ang);
-          else
-            worst_near = std::max(worst_near, ang * r * r);
+          const Vec3 na = ev.point_normal(SurfaceLocation(ue, a[0], a[1])).n.as_vec(),
+                     nb = ev.point_normal(SurfaceLocation(n.element, b[0], b[1])).n.as_vec();
+          const double ang = std::atan2(norm(cross(na, nb)), dot(na, nb));
+          worst = std::max(worst, ang);
         }
       }
   }
-  RecordProperty("worst_normal_angle_near_star_times_r2", std::to_string(worst_near));
-  EXPECT_LT(worst_near, 1e-12);
-  RecordProperty("worst_normal_angle", std::to_string(worst));
+  ::testing::Test::RecordProperty("worst_normal_angle", format_g(worst, 3));
   EXPECT_GT(pieces, 2 * bm.n_elements());
   EXPECT_LT(worst, 1e-10);
   double size = 0;
@@ -191,7 +146,7 @@ TEST_P(ExtrudeSurface, IsG1EverywhereAndWatertight) {
   const TriangleMesh t = tessellate(bm, {.segments_per_span = 2});
   EXPECT_GT(testing::expect_watertight(bm, t), 0u);
 
-  for (VertexId v : rep.star_points) {
+  for (VertexId v : star_points) {
     std::vector<Vec3> normals;
     out.mesh().for_each_outgoing(v, [&](HalfedgeId h) {
       const auto l = bm.locate_in_face(out.mesh().face(h), frames.at(h));
@@ -200,6 +155,13 @@ TEST_P(ExtrudeSurface, IsG1EverywhereAndWatertight) {
     });
     for (const Vec3& n : normals) EXPECT_LT(norm(n - normals.front()), 1e-10) << v.idx();
   }
+}
+
+TEST_P(ExtrudeSurface, IsG1EverywhereAndWatertight) {
+  const TSpline ts = sheet();
+  ExtrudeReport rep;
+  const TSpline out = extruded(ts, &rep);
+  expect_g1_and_watertight(out, rep.star_points);
 }
 
 // Faces three knot units or more from the selection keep the surface they had, to rounding: the
@@ -332,12 +294,74 @@ TEST(Extrude, RefusesWithAReason) {
                  .grid = ExtrudeOptions::Grid::kOwnFacesOnly})
                 .find("reaches into its rings"),
             std::string::npos);
-  // Once a surface has star points it has no chart, which the refinement needs.
-  const TSpline once = extrude(ts, {.faces = {mid}, .by = std::nullopt, .distance = 1});
+  // Once a surface has star points it has no chart to refine in: a selection whose corners need
+  // refinement is refused (the top's middle face, with edges of h and of the rest).
+  ExtrudeReport rep;
+  const TSpline once = extrude(ts, {.faces = {mid}, .by = std::nullopt, .distance = 1}, &rep);
+  FaceId middle = rep.lifted_faces.front();
+  for (FaceId f : rep.lifted_faces)
+    if (once.face_frames().size[f.idx()][0] > once.face_frames().size[middle.idx()][0]) middle = f;
   const std::string again =
-      check_extrude(once, {.faces = {FaceId(0u)}, .by = std::nullopt, .distance = 1});
-  EXPECT_NE(again.find("already has star points"), std::string::npos) << again;
-  EXPECT_NO_THROW(extrude(ts, {.faces = {mid}, .by = std::nullopt, .distance = 1}));
+      check_extrude(once, {.faces = {middle}, .by = std::nullopt, .distance = 1});
+  EXPECT_NE(again.find("no global (s, t) chart to refine"), std::string::npos) << again;
+}
+
+// Extruding the whole top of an extrusion again needs no refinement (its corners carry the grid
+// they were refined to): the old top corners become regular, the new top's are valence 3.
+TEST(Extrude, TheWholeTopOfAnExtrusionExtrudesAgain) {
+  const TSpline ts = sheet();
+  ExtrudeReport first, second;
+  const TSpline once = extrude(ts, {.faces = {face_at(ts, 6, 6)}, .by = Vec3{0, 0, 1.5}}, &first);
+  const TSpline twice =
+      extrude(once, {.faces = first.lifted_faces, .by = Vec3{0.5, 0, 1}}, &second);
+  EXPECT_TRUE(is_valid(validate(twice))) << testing::describe(validate(twice));
+  EXPECT_EQ(second.refined, 0u);
+  EXPECT_EQ(valences(twice, second.star_points), (std::map<int, int>{{3, 4}, {5, 4}}));
+  for (VertexId v : first.star_points)
+    if (once.mesh().valence(v) == 3) {
+      EXPECT_EQ(twice.mesh().valence(v), 4) << v.idx();
+    }
+  expect_g1_and_watertight(twice, second.star_points);
+  // The faces of the first extrusion far from the second's selection keep their surface.
+  const BezierMesh b1(once), b2(twice);
+  const SurfaceEvaluator e1(b1), e2(b2);
+  std::vector<char> near(once.mesh().n_vertices(), 0);
+  for (FaceId f : first.lifted_faces)
+    once.mesh().for_each_face_halfedge(
+        f, [&](HalfedgeId h) { near[once.mesh().from_vertex(h).idx()] = 1; });
+  for (int ring = 0; ring < 4; ++ring) {  // grow by a ring of faces
+    std::vector<char> grown = near;
+    for (std::size_t g = 0; g < once.mesh().n_faces(); ++g) {
+      bool touches = false;
+      once.mesh().for_each_face_halfedge(FaceId(g), [&](HalfedgeId h) {
+        touches = touches || near[once.mesh().from_vertex(h).idx()];
+      });
+      if (touches)
+        once.mesh().for_each_face_halfedge(
+            FaceId(g), [&](HalfedgeId h) { grown[once.mesh().from_vertex(h).idx()] = 1; });
+    }
+    near = grown;
+  }
+  double worst = 0;
+  int faces = 0;
+  for (std::size_t g = 0; g < once.mesh().n_faces(); ++g) {
+    bool far = true;
+    once.mesh().for_each_face_halfedge(
+        FaceId(g), [&](HalfedgeId h) { far = far && !near[once.mesh().from_vertex(h).idx()]; });
+    if (!far) continue;
+    const auto size = once.face_frames().size[g];
+    for (double u : {0.25, 0.75})
+      for (double v : {0.3, 0.6}) {
+        const auto l1 = b1.locate_in_face(FaceId(g), {u * size[0], v * size[1]});
+        const auto l2 = b2.locate_in_face(FaceId(g), {u * size[0], v * size[1]});
+        if (!l1) continue;
+        ASSERT_TRUE(l2.has_value());
+        worst = std::max(worst, distance(e1.point(*l1), e2.point(*l2)));
+        ++faces;
+      }
+  }
+  EXPECT_GT(faces, 100);
+  EXPECT_LT(worst, 1e-12 * testing::max_coordinate(twice));
 }
 
 TEST(Extrude, IsOneUndoableEditThroughTheEditor) {

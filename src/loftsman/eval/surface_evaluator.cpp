@@ -76,6 +76,22 @@ std::string fmt(double x) {
   return format_g(x, 10);
 }
 
+// A star-layer element's patch less its first point, o. Near a star point the D-patch's first
+// derivatives vanish and the normal comes from small differences of Bezier points; taken from
+// coordinates the size of the model they lose the digits the patch's own size keeps (measured on
+// extruded surfaces: normals across element sides 50 times further apart, 9e-10 against 4e-12
+// rad). Other elements are regular and are evaluated as stored.
+bool shifted(const BezierMesh& mesh, std::uint32_t e, const BezierPatch& patch, BezierPatch& out,
+             Point3& o) {
+  if (mesh.operator_kind(e) != OperatorKind::kDense) return false;
+  o = patch[0].project();
+  for (std::size_t i = 0; i < 16; ++i) {
+    const HPoint& h = patch[i];
+    out[i] = {h.x - h.w * o.x, h.y - h.w * o.y, h.z - h.w * o.z, h.w};
+  }
+  return true;
+}
+
 }  // namespace
 
 BezierElement SurfaceEvaluator::element(const SurfaceLocation& l) const {
@@ -103,16 +119,26 @@ HomogeneousJet SurfaceEvaluator::homogeneous(const SurfaceLocation& l) const {
   const BezierElement el = element(l);
   const double hs = el.length_u, ht = el.length_v;
   const Bernstein3 bu = bernstein3(l.u), bv = bernstein3(l.v);
+  BezierPatch local;
+  Point3 o;
+  const bool shift = shifted(*mesh_, l.element, el.patch, local, o);
+  const BezierPatch& patch = shift ? local : el.patch;
   HomogeneousJet h{};
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
-      const HPoint& q = el.patch[i + 4 * j];
+      const HPoint& q = patch[i + 4 * j];
       h.d[0] += q * (bu.b[i] * bv.b[j]);
       h.d[1] += q * (bu.d1[i] * bv.b[j] / hs);
       h.d[2] += q * (bu.b[i] * bv.d1[j] / ht);
       h.d[3] += q * (bu.d2[i] * bv.b[j] / (hs * hs));
       h.d[4] += q * (bu.d1[i] * bv.d1[j] / (hs * ht));
       h.d[5] += q * (bu.b[i] * bv.d2[j] / (ht * ht));
+    }
+  if (shift)  // back to the model's coordinates: (w P) = (w (P - o)) + w o, in every derivative
+    for (HPoint& d : h.d) {
+      d.x += d.w * o.x;
+      d.y += d.w * o.y;
+      d.z += d.w * o.z;
     }
   return h;
 }
@@ -140,8 +166,12 @@ PointNormal SurfaceEvaluator::point_normal(const SurfaceLocation& l) const {
   double bu[4], du[4], bv[4], dv[4];
   bernstein_d1(l.u, bu, du);
   bernstein_d1(l.v, bv, dv);
-  PointNormal out = to_point_normal(patch_d1(el.patch, bu, du, bv, dv), 1.0 / el.length_u,
-                                    1.0 / el.length_v, el.polynomial);
+  BezierPatch local;
+  Point3 o;
+  const bool shift = shifted(*mesh_, l.element, el.patch, local, o);
+  PointNormal out = to_point_normal(patch_d1(shift ? local : el.patch, bu, du, bv, dv),
+                                    1.0 / el.length_u, 1.0 / el.length_v, el.polynomial);
+  if (shift) out.p = out.p + o.as_vec();
   if (out.n.x == 0 && out.n.y == 0 && out.n.z == 0) out.n = evaluate(l).normal;  // singular
   return out;
 }

@@ -4,9 +4,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "loftsman/core/errors.h"
-#include "loftsman/eval/evaluator.h"
+#include "loftsman/core/format.h"
+#include "loftsman/core/tolerances.h"
+#include "loftsman/eval/surface_evaluator.h"
 #include "loftsman/extract/bezier_mesh.h"
 #include "loftsman/knots/builders.h"
 #include "loftsman/knots/validate.h"
@@ -100,37 +103,35 @@ std::string check_request(const TSpline& ts, const ExtrudeOptions& o, std::vecto
     return "the distance must be a finite number other than 0 (negative goes against the "
            "normal)";
   }
-  if (m.has_star_points())
-    return "the surface already has star points; extrusion needs a global (s, t) chart so far, "
-           "so extrude everything on the surface before its first star point";
-  const ParameterizationResult& pr = ts.parameterization_result();
-  if (!pr.ok)
-    return "extrusion needs a global (s, t) chart, and this surface has none: " +
-           (pr.problems.empty() ? std::string("no reason given") : pr.problems.front().message);
   for (const Violation& v : validate(ts))
     if (v.severity == Severity::kError) return "the surface is not valid: " + v.message;
-  const Parameterization& p = pr.param;
+  const FaceFrames& frames = ts.face_frames();
   selected.assign(m.n_faces(), 0);
   for (FaceId f : o.faces) {
     if (f.idx() >= m.n_faces())
       return "there is no " + fname(f) + " (the surface has " + std::to_string(m.n_faces()) +
              " faces)";
     if (selected[f.idx()]) return fname(f) + " is given twice";
-    if (!p.face_in_domain[f.idx()])
+    if (frames.size[f.idx()][0] <= frames.tolerance ||
+        frames.size[f.idx()][1] <= frames.tolerance || has_floating_side(m, ts.knots(), f))
       return fname(f) + " is not part of the surface (zero area, or on a floating boundary)";
-    const ParamBox& b = p.face_box[f.idx()];
-    const ParamBox& d = p.domain;
-    if (b.s0 <= d.s0 + p.s_tolerance || b.s1 >= d.s1 - p.s_tolerance ||
-        b.t0 <= d.t0 + p.t_tolerance || b.t1 >= d.t1 - p.t_tolerance)
-      return fname(f) +
-             " lies on the surface's outline: extrude faces that lie inside the "
-             "surface";
     selected[f.idx()] = 1;
   }
+  // Touching the outline: a selected face's vertex on the boundary or on a face along it (the
+  // zero-width strip of a clamped boundary, or the first row of faces).
+  std::vector<char> by_outline(m.n_vertices(), 0);
+  for (std::size_t f = 0; f < m.n_faces(); ++f) {
+    bool along = false;
+    m.for_each_face_halfedge(
+        FaceId(f), [&](HalfedgeId h) { along = along || m.is_boundary(TMesh::opposite(h)); });
+    if (along)
+      m.for_each_face_halfedge(FaceId(f),
+                               [&](HalfedgeId h) { by_outline[m.from_vertex(h).idx()] = 1; });
+  }
   for (VertexId v : vertices_of(m, selected)) {
-    if (m.is_boundary(v))
+    if (m.is_boundary(v) || by_outline[v.idx()])
       return "the selection touches the surface's outline at " + vname(v) +
-             ": extrude faces that lie inside the surface";
+             ": extrude faces that lie inside the surface, at least one face from its edge";
     const Fan fan = fan_at(m, v, selected);
     if (fan.runs > 1)
       return "the selected faces meet only at a corner at " + vname(v) +
@@ -206,38 +207,26 @@ std::vector<KnotLine> corner_lines(const Parameterization& p, const std::vector<
   return lines;
 }
 
-Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
-  Plan out;
-  std::vector<char> picked;
-  std::vector<VertexId> corner_ids;
-  out.why = check_request(ts, o, picked, corner_ids);
-  if (!out.why.empty()) return out;
+// On a surface with a chart: refines exactly round the corners (old ids stay, the chart's
+// coordinates too) and finds the selection on the refined surface (the faces inside a selected
+// face).
+std::string refine_round_corners(const TSpline& ts, const ExtrudeOptions& o,
+                                 const std::vector<VertexId>& corner_ids, TSpline& fine,
+                                 std::vector<char>& selected, double& h) {
   std::vector<Corner> corners;
   for (VertexId v : corner_ids) corners.push_back({v, {}});
-  double h = 0;
-  out.why = corner_spacing(ts, corners, h);
-  if (!out.why.empty()) return out;
-
-  // 1. Refine exactly round the corners (old ids stay, the chart's coordinates too).
-  TSpline fine;
-  RefineReport rr;
+  if (std::string why = corner_spacing(ts, corners, h); !why.empty()) return why;
   try {
-    fine = corners.empty()
-               ? ts
-               : refine(ts, corner_lines(ts.parameterization(), corners, h, o.grid), {}, &rr);
+    fine = refine(ts, corner_lines(ts.parameterization(), corners, h, o.grid));
   } catch (const Error& e) {
-    out.why = std::string("the refinement round the selection's corners failed: ") + e.what();
-    return out;
+    return std::string("the refinement round the selection's corners failed: ") + e.what();
   }
-  const TMesh& m = fine.mesh();
-  const Parameterization& p = fine.parameterization();
-
-  // 2. The selection on the refined mesh: the faces inside a selected face.
   const Parameterization& p0 = ts.parameterization();
+  const Parameterization& p = fine.parameterization();
   std::vector<ParamBox> boxes;
   for (FaceId f : o.faces) boxes.push_back(p0.face_box[f.idx()]);
-  std::vector<char> selected(m.n_faces(), 0);
-  for (std::size_t g = 0; g < m.n_faces(); ++g) {
+  selected.assign(fine.mesh().n_faces(), 0);
+  for (std::size_t g = 0; g < fine.mesh().n_faces(); ++g) {
     const ParamBox& b = p.face_box[g];
     const Param mid{0.5 * (b.s0 + b.s1), 0.5 * (b.t0 + b.t1)};
     for (const ParamBox& box : boxes)
@@ -246,8 +235,57 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
         break;
       }
   }
+  return {};
+}
 
-  // 3. The outline: halfedges of selected faces with an unselected face across, one leaving
+// On a surface without a chart (it has star points) there is no refinement yet: the corners
+// must already be what the construction needs, all their edges of one interval h (as on the top
+// of an earlier extrusion, which carries the grid its corners were refined to). The rest of the
+// preconditions are checked on the result.
+std::string corners_ready(const TSpline& ts, const std::vector<VertexId>& corners, double& h) {
+  const TMesh& m = ts.mesh();
+  h = -1;
+  for (VertexId c : corners) {
+    std::string why;
+    m.for_each_outgoing(c, [&](HalfedgeId e) {
+      const double d = ts.knots().interval(TMesh::edge(e));
+      if (h < 0) h = d;
+      if (std::abs(d - h) <= tol::kKnotRelative * std::max(d, h)) return true;
+      why =
+          "the surface has star points, so there is no global (s, t) chart to refine round "
+          "the selection's corners in, and they are not ready for star points as they are: " +
+          vname(c) + " has edges of knot intervals " + format_g(h, 6) + " and " + format_g(d, 6) +
+          "; extrude before the first star point, or select faces whose corners share one "
+          "interval on all their edges (such as the whole top of an earlier extrusion)";
+      return false;
+    });
+    if (!why.empty()) return why;
+  }
+  if (!(h > 0)) return "the selection's corners have zero knot intervals on their edges";
+  return {};
+}
+
+Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
+  Plan out;
+  std::vector<char> picked;
+  std::vector<VertexId> corner_ids;
+  out.why = check_request(ts, o, picked, corner_ids);
+  if (!out.why.empty()) return out;
+  // 1. The corners made ready for star points, and the selection on the result.
+  TSpline fine;
+  std::vector<char> selected;
+  double h = 0;
+  if (ts.parameterization_result().ok) {
+    out.why = refine_round_corners(ts, o, corner_ids, fine, selected, h);
+  } else {
+    out.why = corners_ready(ts, corner_ids, h);
+    fine = ts;
+    selected = picked;
+  }
+  if (!out.why.empty()) return out;
+  const TMesh& m = fine.mesh();
+
+  // 2. The outline: halfedges of selected faces with an unselected face across, one leaving
   // each outline vertex (the selection does not pinch).
   std::vector<HalfedgeId> outline;
   std::vector<char> on_outline(m.n_vertices(), 0);
@@ -262,16 +300,22 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
   }
   const std::vector<VertexId> lifted_old = vertices_of(m, selected);
 
-  // 4. Where each lifted control point goes.
+  // 3. Where each lifted control point goes.
   std::vector<Vec3> offset(m.n_vertices(), Vec3{});
   if (o.by) {
     for (VertexId v : lifted_old) offset[v.idx()] = *o.by;
   } else {
-    const DirectEvaluator ev(fine);
+    const BezierMesh bm(fine);
+    const SurfaceEvaluator ev(bm);
+    const FaceFrames& frames = fine.face_frames();
     for (VertexId v : lifted_old) {
-      const SurfacePoint sp = ev.evaluate(p.domain.snap_in(p.param(v), 1e-12));
-      if (!sp.regular) {
-        out.why = "the surface has no normal at the knot coordinates of " + vname(v) +
+      // At the vertex, from the first face round it.
+      HalfedgeId e = m.halfedge(v);
+      if (m.is_boundary(e)) e = m.ccw_rotated(e);
+      const std::optional<SurfaceLocation> l = bm.locate_in_face(m.face(e), frames.at(e));
+      const SurfacePoint sp = l ? ev.evaluate(*l) : SurfacePoint{};
+      if (!l || !sp.regular) {
+        out.why = "the surface has no normal at " + vname(v) +
                   "; give the displacement with --by instead";
         return out;
       }
@@ -279,7 +323,7 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
     }
   }
 
-  // 5. The ring's rows: parameter height in proportion to the outline's, as a length.
+  // 4. The ring's rows: parameter height in proportion to the outline's, as a length.
   double length = 0, knots = 0, lift = 0;
   for (HalfedgeId e : outline) {
     length += distance(fine.point(m.from_vertex(e)), fine.point(m.to_vertex(e)));
@@ -287,14 +331,24 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
     lift += norm(offset[m.from_vertex(e).idx()]);
   }
   const double per_length = length > 0 ? knots / length : 1;
+  // The middle rows about as long as the outline's edges were before the refinement.
+  double before = 0;
+  std::size_t n_before = 0;
+  for (FaceId f : o.faces)
+    ts.mesh().for_each_face_halfedge(f, [&](HalfedgeId e) {
+      const FaceId across = ts.mesh().face(TMesh::opposite(e));
+      if (across.is_valid() && picked[across.idx()]) return;
+      before += ts.knots().interval(TMesh::edge(e));
+      ++n_before;
+    });
   const std::vector<double> rows =
       ring_rows(h, lift / static_cast<double>(outline.size()) * per_length,
-                knots / static_cast<double>(outline.size()));
+                before / static_cast<double>(n_before));
   const std::size_t k = rows.size();
   std::vector<double> height(k + 1, 0.0);
   for (std::size_t r = 0; r < k; ++r) height[r + 1] = height[r] + rows[r];
 
-  // 6. The new control points: rows 1..k of every outline vertex (row k is its lifted copy).
+  // 5. The new control points: rows 1..k of every outline vertex (row k is its lifted copy).
   FaceList list;
   list.points = fine.points();
   list.weights = fine.weights();
@@ -312,7 +366,7 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
   for (VertexId v : lifted_old)
     if (!on_outline[v.idx()]) list.points[v.idx()] = fine.point(v) + offset[v.idx()];
 
-  // 7. Faces: the unselected ones as they were, the selected ones on the lifted copy, the ring.
+  // 6. Faces: the unselected ones as they were, the selected ones on the lifted copy, the ring.
   for (std::size_t g = 0; g < m.n_faces(); ++g) {
     FaceLoop loop;
     m.for_each_face_halfedge(FaceId(g), [&](HalfedgeId e) {
@@ -328,7 +382,7 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
       list.faces.push_back({{a[r], b[r], b[r + 1], a[r + 1]}, {}});
   }
 
-  // 8. Knot intervals: the old edges (lifted with their faces), the outline's copies, the
+  // 7. Knot intervals: the old edges (lifted with their faces), the outline's copies, the
   // ring's rows.
   for (std::size_t i = 0; i < m.n_edges(); ++i) {
     const EdgeId ed(i);
@@ -375,6 +429,8 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
   rep.points_before = ts.n_control_points();
   rep.points_after = out.result.n_control_points();
   rep.refined = fine.n_control_points() - ts.n_control_points();
+  for (std::size_t g = 0; g < m.n_faces(); ++g)
+    if (selected[g]) rep.lifted_faces.push_back(FaceId(g));
   rep.spacing = h;
   rep.rows = rows;
   rep.ring_faces = outline.size() * k;

@@ -14,6 +14,10 @@
 /// height follows the extrusion's length. The ring's control points lie on straight lines from
 /// the outline to its lifted copy, at the rows' parameter fractions.
 ///
+/// A surface with star points has no global chart to refine in; there the corners must already be
+/// ready (every edge at every corner of one interval h, as on the whole top of an earlier
+/// extrusion, whose corners carry the grid they were refined to), and nothing is refined.
+///
 /// The surface outside the selection keeps its control points; it changes only where its
 /// blending functions reach the lifted ones, as in any extrusion. The result is checked by
 /// validate(): an extrusion is refused, with the reason, rather than leave a surface the
@@ -47,12 +51,14 @@ struct ExtrudeReport {
   std::vector<double> rows;           ///< the ring's row intervals, from the old outline upward
   std::size_t ring_faces = 0;         ///< faces of the new ring
   std::vector<VertexId> lifted;       ///< the selection's control points, moved (ids of the result)
+  std::vector<FaceId> lifted_faces;   ///< the selection's faces in the result (after refinement)
   std::vector<VertexId> star_points;  ///< of the result
 };
 
 /// Why `ts` cannot be extruded so (no faces, an unknown or repeated face, faces touching the
-/// outline or each other only at a corner, a surface without a global chart, a zero or not finite
-/// displacement, a corner on a crease, or a result the star-point construction does not cover),
+/// outline or each other only at a corner, a zero or not finite displacement, a corner on a
+/// crease, corners that need refinement on a surface without a global chart, or a result the
+/// star-point construction does not cover),
 /// or empty when it can. Builds the result to know, so it costs as much as extrude().
 std::string check_extrude(const TSpline& ts, const ExtrudeOptions& options);
 

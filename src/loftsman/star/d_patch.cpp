@@ -84,15 +84,19 @@ std::vector<std::array<BezierRows, 4>> d_patch(const std::vector<BezierRows>& se
     h.row(2 * n + k) = piece(k, 0).row(at(1, 2));
   }
   const Eigen::MatrixXd b = d_patch_projector(n, options.beta) * h;
+  // The projection makes every b11 the same point c (algorithms.md 7.3: the corner collapses).
+  // Each takes the one row of c, so that b00 = b10 = b01 = b11 hold exactly and not only to
+  // rounding: near the star point the first derivatives are differences of these points, and
+  // rounding in them would turn the normal there by an angle growing as 1 / r^2.
+  const Eigen::RowVectorXd centre = b.topRows(n).colwise().mean();
   for (int k = 0; k < n; ++k) {
-    piece(k, 0).row(at(1, 1)) = b.row(k);
+    piece(k, 0).row(at(1, 1)) = centre;
     piece(k, 0).row(at(2, 1)) = b.row(n + k);
     piece(k, 0).row(at(1, 2)) = b.row(2 * n + k);
   }
 
   // Re-average so the complex is C1 again. Spoke k is the v = 0 side of sector k and the u = 0
   // side of sector k - 1; both get the same rows.
-  const Eigen::RowVectorXd centre = b.topRows(n).colwise().mean();
   auto set_spoke = [&](int k, int i, const Eigen::RowVectorXd& row) {
     piece(k, 0).row(at(i, 0)) = row;
     piece(k - 1, 0).row(at(0, i)) = row;
