@@ -294,8 +294,9 @@ TEST(Extrude, RefusesWithAReason) {
                  .grid = ExtrudeOptions::Grid::kOwnFacesOnly})
                 .find("reaches into its rings"),
             std::string::npos);
-  // Once a surface has star points it has no chart to refine in: a selection whose corners need
-  // refinement is refused (the top's middle face, with edges of h and of the rest).
+  // Once a surface has star points it has no global chart to refine in; the faces round the
+  // top's middle face (its corners need refinement) wrap round the extrusion's ring and have
+  // none either.
   ExtrudeReport rep;
   const TSpline once = extrude(ts, {.faces = {mid}, .by = std::nullopt, .distance = 1}, &rep);
   FaceId middle = rep.lifted_faces.front();
@@ -303,7 +304,7 @@ TEST(Extrude, RefusesWithAReason) {
     if (once.face_frames().size[f.idx()][0] > once.face_frames().size[middle.idx()][0]) middle = f;
   const std::string again =
       check_extrude(once, {.faces = {middle}, .by = std::nullopt, .distance = 1});
-  EXPECT_NE(again.find("no global (s, t) chart to refine"), std::string::npos) << again;
+  EXPECT_NE(again.find("do not unfold into one (s, t) chart"), std::string::npos) << again;
 }
 
 // Extruding the whole top of an extrusion again needs no refinement (its corners carry the grid
@@ -362,6 +363,67 @@ TEST(Extrude, TheWholeTopOfAnExtrusionExtrudesAgain) {
   }
   EXPECT_GT(faces, 100);
   EXPECT_LT(worst, 1e-12 * testing::max_coordinate(twice));
+}
+
+// On a surface with star points a selection away from them is refined in a chart of the faces
+// round it and extruded as on a surface with a chart; the rest keeps its shape.
+TEST(Extrude, ASecondExtrusionAwayFromTheFirstRefinesWithoutAChart) {
+  const TSpline ts = sheet();
+  ExtrudeReport first, second;
+  const TSpline once = extrude(ts, {.faces = {face_at(ts, 3, 3)}, .by = Vec3{0, 0, 1}}, &first);
+  // The face of `once` over the sheet's face [10, 11] x [10, 11]: its corners keep their ids.
+  const Parameterization& p0 = ts.parameterization();
+  FaceId target;
+  for (std::size_t g = 0; g < once.mesh().n_faces(); ++g) {
+    const auto c = once.mesh().corners(FaceId(g));
+    if (std::any_of(c.begin(), c.end(),
+                    [&](VertexId v) { return v.idx() >= ts.n_control_points(); }))
+      continue;
+    double s0 = 99, t0 = 99;
+    for (VertexId v : c) {
+      s0 = std::min(s0, p0.param(v).s);
+      t0 = std::min(t0, p0.param(v).t);
+    }
+    if (s0 == 10 && t0 == 10) target = FaceId(g);
+  }
+  ASSERT_TRUE(target.is_valid());
+  const TSpline twice =
+      extrude(once, {.faces = {target}, .by = std::nullopt, .distance = -0.7}, &second);
+  EXPECT_TRUE(is_valid(validate(twice))) << testing::describe(validate(twice));
+  EXPECT_GT(second.refined, 0u);
+  EXPECT_EQ(valences(twice, second.star_points), (std::map<int, int>{{3, 8}, {5, 8}}));
+  expect_g1_and_watertight(twice, second.star_points);
+  // Far from both selections the sheet is as it was (faces whose corners are the sheet's own).
+  const BezierMesh bm(twice);
+  const SurfaceEvaluator ev(bm);
+  const DirectEvaluator before(ts);
+  double worst = 0;
+  int faces = 0;
+  for (std::size_t g = 0; g < twice.mesh().n_faces(); ++g) {
+    const auto c = twice.mesh().corners(FaceId(g));
+    if (std::any_of(c.begin(), c.end(),
+                    [&](VertexId v) { return v.idx() >= ts.n_control_points(); }))
+      continue;
+    const Param a = p0.param(c[0]), b = p0.param(c[1]), d = p0.param(c[3]);
+    const double s = std::min({a.s, b.s, d.s}), t = std::min({a.t, b.t, d.t});
+    auto far = [](double x, double y, double lo, double hi) { return x >= hi + 3 || y <= lo - 3; };
+    if (!((far(s, std::max({a.s, b.s, d.s}), 3, 4) || far(t, std::max({a.t, b.t, d.t}), 3, 4)) &&
+          (far(s, std::max({a.s, b.s, d.s}), 10, 11) || far(t, std::max({a.t, b.t, d.t}), 10, 11))))
+      continue;
+    const auto size = twice.face_frames().size[g];
+    if (size[0] == 0 || size[1] == 0) continue;
+    for (double u : {0.2, 0.7})
+      for (double v : {0.4, 0.9}) {
+        const auto l = bm.locate_in_face(FaceId(g), {u * size[0], v * size[1]});
+        if (!l) continue;
+        ++faces;
+        const Param at{a.s + u * (b.s - a.s) + v * (d.s - a.s),
+                       a.t + u * (b.t - a.t) + v * (d.t - a.t)};
+        worst = std::max(worst, distance(ev.point(*l), before.point(at)));
+      }
+  }
+  EXPECT_GT(faces, 100);
+  EXPECT_LT(worst, 1e-12 * testing::max_coordinate(ts));
 }
 
 TEST(Extrude, IsOneUndoableEditThroughTheEditor) {

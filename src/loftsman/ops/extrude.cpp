@@ -142,6 +142,11 @@ std::string check_request(const TSpline& ts, const ExtrudeOptions& o, std::vecto
   return {};
 }
 
+// Rings of faces round the selection that the refinement without a global chart works in: the
+// corner grids reach two rings, the points the refinement moves two more, their knot vectors two
+// more, and three to spare.
+constexpr int kPartRings = 9;
+
 // A corner of the selection and how far the faces it touches reach from it: along -s, +s, -t,
 // +t (the distance to the farthest far side on that side).
 struct Corner {
@@ -265,24 +270,220 @@ std::string corners_ready(const TSpline& ts, const std::vector<VertexId>& corner
   return {};
 }
 
-Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
-  Plan out;
-  std::vector<char> picked;
-  std::vector<VertexId> corner_ids;
-  out.why = check_request(ts, o, picked, corner_ids);
-  if (!out.why.empty()) return out;
-  // 1. The corners made ready for star points, and the selection on the result.
-  TSpline fine;
-  std::vector<char> selected;
-  double h = 0;
-  if (ts.parameterization_result().ok) {
-    out.why = refine_round_corners(ts, o, corner_ids, fine, selected, h);
-  } else {
-    out.why = corners_ready(ts, corner_ids, h);
-    fine = ts;
-    selected = picked;
+// The faces round a selection as a T-spline of their own, which has a chart where the surface has
+// none (it has star points elsewhere): the faces within `rings` rings of the selection's vertices.
+struct Part {
+  TSpline ts;
+  std::vector<VertexId> to_full;  ///< part vertex -> surface vertex
+  std::vector<FaceId> faces;      ///< part face -> surface face
+  std::vector<int> of_face;       ///< surface face -> part face, or -1
+};
+
+std::string part_round(const TSpline& ts, const std::vector<char>& selected, int rings,
+                       Part& part) {
+  const TMesh& m = ts.mesh();
+  std::vector<char> near(m.n_vertices(), 0), in(m.n_faces(), 0);
+  for (VertexId v : vertices_of(m, selected)) near[v.idx()] = 1;
+  // Faces round a star point are left out (the part must have a chart); the growth goes round
+  // them, so the part stops short of the star points instead of enclosing one.
+  std::vector<char> starred(m.n_faces(), 0);
+  for (std::size_t f = 0; f < m.n_faces(); ++f)
+    m.for_each_face_halfedge(
+        FaceId(f), [&](HalfedgeId h) { starred[f] = starred[f] || m.is_star(m.from_vertex(h)); });
+  for (std::size_t f = 0; f < m.n_faces(); ++f)
+    if (selected[f] && starred[f])
+      return "the selection touches a star point, and its corners are not ready for new ones as "
+             "they are: refining round them needs a chart, which a star point breaks; select "
+             "faces away from the star points, or the whole top of an earlier extrusion";
+  for (int r = 0; r < rings; ++r) {
+    for (std::size_t f = 0; f < m.n_faces(); ++f)
+      m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
+        if (near[m.from_vertex(h).idx()] && !starred[f]) in[f] = 1;
+      });
+    for (std::size_t f = 0; f < m.n_faces(); ++f)
+      if (in[f])
+        m.for_each_face_halfedge(FaceId(f),
+                                 [&](HalfedgeId h) { near[m.from_vertex(h).idx()] = 2; });
   }
-  if (!out.why.empty()) return out;
+  FaceList list;
+  std::vector<int> id(m.n_vertices(), -1);
+  part.of_face.assign(m.n_faces(), -1);
+  for (std::size_t f = 0; f < m.n_faces(); ++f) {
+    if (!in[f]) continue;
+    FaceLoop loop;
+    m.for_each_face_halfedge(FaceId(f), [&](HalfedgeId h) {
+      const VertexId v = m.from_vertex(h);
+      if (id[v.idx()] < 0) {
+        id[v.idx()] = static_cast<int>(part.to_full.size());
+        part.to_full.push_back(v);
+        list.points.push_back(ts.point(v));
+        list.weights.push_back(ts.weight(v));
+      }
+      if (m.starts_at_corner(h)) loop.corners.push_back(static_cast<int>(loop.loop.size()));
+      loop.loop.push_back(VertexId(static_cast<std::uint32_t>(id[v.idx()])));
+    });
+    part.of_face[f] = static_cast<int>(part.faces.size());
+    part.faces.push_back(FaceId(f));
+    list.faces.push_back(std::move(loop));
+  }
+  std::vector<char> seen(m.n_edges(), 0);
+  for (FaceId f : part.faces)
+    m.for_each_face_halfedge(f, [&](HalfedgeId h) {
+      const EdgeId e = TMesh::edge(h);
+      if (seen[e.idx()]) return;
+      seen[e.idx()] = 1;
+      const VertexId a(static_cast<std::uint32_t>(id[m.from_vertex(h).idx()])),
+          b(static_cast<std::uint32_t>(id[m.to_vertex(h).idx()]));
+      list.intervals.push_back({a, b, ts.knots().interval(e)});
+      if (m.is_boundary(e)) list.phantoms.push_back({a, b, ts.knots().phantom(e)});
+    });
+  try {
+    part.ts = tspline_from_face_list(list);
+  } catch (const Error& e) {
+    return std::string("the faces round the selection do not form a T-mesh of their own: ") +
+           e.what();
+  }
+  const ParameterizationResult& pr = part.ts.parameterization_result();
+  if (!pr.ok)
+    return "the faces round the selection (" + std::to_string(part.faces.size()) + " within " +
+           std::to_string(rings) +
+           " rings, star points' faces left out) do not unfold into one (s, t) chart, so the "
+           "corners cannot be refined: " +
+           (pr.problems.empty() ? std::string("no reason given") : pr.problems.front().message);
+  return {};
+}
+
+// The surface with the part replaced by its refinement `fine_part`: the part's vertices keep the
+// surface's ids (with the refined points), its new ones are appended, the faces outside the part
+// come first as they were, then the part's. \throw nothing: returns the reason if the refinement
+// changed the part's outline (so it does not fit back).
+std::string graft(const TSpline& ts, const Part& part, const TSpline& fine_part, TSpline& out) {
+  const TMesh& m = ts.mesh();
+  const TMesh& pm = fine_part.mesh();
+  const std::size_t n_full = ts.n_control_points(), n_part = part.to_full.size();
+  auto full = [&](VertexId v) {
+    return v.idx() < n_part ? part.to_full[v.idx()]
+                            : VertexId(static_cast<std::uint32_t>(n_full + v.idx() - n_part));
+  };
+  FaceList list;
+  list.points = ts.points();
+  list.weights = ts.weights();
+  list.origin = ts.knots().origin;
+  for (std::size_t v = 0; v < fine_part.n_control_points(); ++v) {
+    const VertexId pv(static_cast<std::uint32_t>(v));
+    if (v < n_part) {
+      list.points[full(pv).idx()] = fine_part.point(pv);
+      list.weights[full(pv).idx()] = fine_part.weight(pv);
+    } else {
+      list.points.push_back(fine_part.point(pv));
+      list.weights.push_back(fine_part.weight(pv));
+    }
+  }
+  auto loop_of = [&](const TMesh& mesh, FaceId f, auto&& map) {
+    FaceLoop loop;
+    mesh.for_each_face_halfedge(f, [&](HalfedgeId h) {
+      if (mesh.starts_at_corner(h)) loop.corners.push_back(static_cast<int>(loop.loop.size()));
+      loop.loop.push_back(map(mesh.from_vertex(h)));
+    });
+    return loop;
+  };
+  for (std::size_t f = 0; f < m.n_faces(); ++f)
+    if (part.of_face[f] < 0)
+      list.faces.push_back(loop_of(m, FaceId(f), [](VertexId v) { return v; }));
+  for (std::size_t g = 0; g < pm.n_faces(); ++g) list.faces.push_back(loop_of(pm, FaceId(g), full));
+  for (std::size_t i = 0; i < m.n_edges(); ++i) {
+    const EdgeId e(i);
+    const HalfedgeId h = TMesh::halfedge(e, 0);
+    const FaceId f0 = m.face(h), f1 = m.face(TMesh::opposite(h));
+    if (f0.is_valid() && f1.is_valid() && part.of_face[f0.idx()] >= 0 &&
+        part.of_face[f1.idx()] >= 0)
+      continue;  // inside the part: its refined edges follow
+    list.intervals.push_back({m.from_vertex(h), m.to_vertex(h), ts.knots().interval(e)});
+    if (m.is_boundary(e))
+      list.phantoms.push_back({m.from_vertex(h), m.to_vertex(h), ts.knots().phantom(e)});
+  }
+  for (std::size_t i = 0; i < pm.n_edges(); ++i) {
+    const HalfedgeId h = TMesh::halfedge(EdgeId(i), 0);
+    const VertexId a = full(pm.from_vertex(h)), b = full(pm.to_vertex(h));
+    if (pm.is_boundary(EdgeId(i))) {
+      if (!m.find_halfedge(a, b).is_valid())
+        return "the refinement round the corners reached the edge of the faces it was given (" +
+               std::to_string(part.faces.size()) +
+               " round the selection); select faces further from the star points";
+      continue;  // an edge of the part's outline: as it was
+    }
+    list.intervals.push_back({a, b, fine_part.knots().interval(EdgeId(i))});
+  }
+  try {
+    out = tspline_from_face_list(list);
+  } catch (const Error& e) {
+    return std::string("the refined faces do not fit back into the surface: ") + e.what();
+  }
+  return {};
+}
+
+// The largest distance between two surfaces that should be one, at four points of every face of
+// `a`: the faces outside the part are `b`'s first ones, the part's are found in the refined part's
+// chart. Relative to the largest control-point coordinate.
+double graft_deviation(const TSpline& a, const Part& part, const TSpline& fine_part,
+                       const TSpline& b) {
+  const BezierMesh ma(a), mb(b);
+  const SurfaceEvaluator ea(ma), eb(mb);
+  const TMesh& m = a.mesh();
+  const Parameterization& pp = part.ts.parameterization();
+  const Parameterization& fp = fine_part.parameterization();
+  const TMesh& pm = part.ts.mesh();
+  const TMesh& fm = fine_part.mesh();
+  std::size_t outside = 0;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) outside += part.of_face[f] < 0;
+  double worst = 0, size = 1;
+  for (const Point3& p : a.points())
+    size = std::max({size, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  auto axis = [](Dir d) {
+    return Param{is_s_dir(d) ? 1.0 * sign_of(d) : 0.0, is_s_dir(d) ? 0.0 : 1.0 * sign_of(d)};
+  };
+  std::size_t next_outside = 0;
+  for (std::size_t f = 0; f < m.n_faces(); ++f) {
+    const auto sz = a.face_frames().size[f];
+    for (double u : {0.3, 0.7})
+      for (double v : {0.3, 0.7}) {
+        const auto la = ma.locate_in_face(FaceId(f), {u * sz[0], v * sz[1]});
+        if (!la) continue;
+        std::optional<SurfaceLocation> lb;
+        const int pf = part.of_face[f];
+        if (pf < 0) {
+          lb = mb.locate_in_face(FaceId(static_cast<std::uint32_t>(next_outside)),
+                                 {u * sz[0], v * sz[1]});
+        } else {
+          const HalfedgeId h0 = pm.halfedge(FaceId(static_cast<std::uint32_t>(pf)));
+          const Param c = pp.param(pm.from_vertex(h0)), d0 = axis(pp.dir(h0)),
+                      d1 = axis(rotate(pp.dir(h0), 1));
+          const Param q{c.s + u * sz[0] * d0.s + v * sz[1] * d1.s,
+                        c.t + u * sz[0] * d0.t + v * sz[1] * d1.t};
+          for (std::size_t g = 0; g < fm.n_faces() && !lb; ++g) {
+            const ParamBox& box = fp.face_box[g];
+            if (!box.contains(q) || box.s1 - box.s0 <= 0 || box.t1 - box.t0 <= 0) continue;
+            const HalfedgeId hg = fm.halfedge(FaceId(static_cast<std::uint32_t>(g)));
+            const Param cg = fp.param(fm.from_vertex(hg)), e0 = axis(fp.dir(hg)),
+                        e1 = axis(rotate(fp.dir(hg), 1));
+            const FaceUV local{(q.s - cg.s) * e0.s + (q.t - cg.t) * e0.t,
+                               (q.s - cg.s) * e1.s + (q.t - cg.t) * e1.t};
+            lb = mb.locate_in_face(FaceId(static_cast<std::uint32_t>(outside + g)), local);
+          }
+        }
+        if (!lb) return std::numeric_limits<double>::infinity();
+        worst = std::max(worst, distance(ea.point(*la), eb.point(*lb)));
+      }
+    if (part.of_face[f] < 0) ++next_outside;
+  }
+  return worst / size;
+}
+
+// The extrusion of `selected` on `fine` (the surface made ready round the corners, h the interval
+// next to them), or the reason it cannot be done.
+Plan build(const TSpline& ts, const ExtrudeOptions& o, const std::vector<char>& picked,
+           const TSpline& fine, const std::vector<char>& selected, double h) {
+  Plan out;
   const TMesh& m = fine.mesh();
 
   // 2. The outline: halfedges of selected faces with an unselected face across, one leaving
@@ -440,6 +641,59 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
   for (std::size_t v = 0; v < rm.n_vertices(); ++v)
     if (rm.is_star(VertexId(v))) rep.star_points.push_back(VertexId(v));
   return out;
+}
+
+Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
+  Plan out;
+  std::vector<char> picked;
+  std::vector<VertexId> corner_ids;
+  out.why = check_request(ts, o, picked, corner_ids);
+  if (!out.why.empty()) return out;
+  // The corners made ready for star points, and the selection on the result.
+  TSpline fine;
+  std::vector<char> selected;
+  double h = 0;
+  if (ts.parameterization_result().ok) {
+    out.why = refine_round_corners(ts, o, corner_ids, fine, selected, h);
+    if (!out.why.empty()) return out;
+    return build(ts, o, picked, fine, selected, h);
+  }
+  // No chart. Corners that are ready as they are (the whole top of an earlier extrusion) need
+  // nothing; otherwise refine in a chart made of the faces round the selection and put them back.
+  if (corners_ready(ts, corner_ids, h).empty()) {
+    Plan as_is = build(ts, o, picked, ts, picked, h);
+    if (as_is.why.empty()) return as_is;
+  }
+  Part part;
+  out.why = part_round(ts, picked, kPartRings, part);
+  if (!out.why.empty()) return out;
+  ExtrudeOptions local = o;
+  for (FaceId& f : local.faces) f = FaceId(static_cast<std::uint32_t>(part.of_face[f.idx()]));
+  std::vector<int> of_vertex(ts.n_control_points(), -1);
+  for (std::size_t v = 0; v < part.to_full.size(); ++v)
+    of_vertex[part.to_full[v].idx()] = static_cast<int>(v);
+  std::vector<VertexId> local_corners;
+  for (VertexId c : corner_ids)
+    local_corners.push_back(VertexId(static_cast<std::uint32_t>(of_vertex[c.idx()])));
+  TSpline fine_part;
+  std::vector<char> part_selected;
+  out.why = refine_round_corners(part.ts, local, local_corners, fine_part, part_selected, h);
+  if (!out.why.empty()) return out;
+  out.why = graft(ts, part, fine_part, fine);
+  if (!out.why.empty()) return out;
+  // The part's own blending functions differ from the surface's near its edge; the refinement
+  // must stay clear of that, which the two surfaces' agreement shows.
+  const double dev = graft_deviation(ts, part, fine_part, fine);
+  if (!(dev <= 1e-11)) {
+    out.why = "the refinement round the corners would change the surface (by " + format_g(dev, 3) +
+              " of its size): the faces round the selection are too few or too close to star "
+              "points; select faces further from them";
+    return out;
+  }
+  const std::size_t outside = ts.mesh().n_faces() - part.faces.size();
+  selected.assign(fine.mesh().n_faces(), 0);
+  for (std::size_t g = 0; g < part_selected.size(); ++g) selected[outside + g] = part_selected[g];
+  return build(ts, o, picked, fine, selected, h);
 }
 
 }  // namespace
