@@ -357,8 +357,9 @@ Command register_extrude(CLI::App& app) {
       "has three rings of whole faces of one spacing; the surface elsewhere keeps its shape "
       "except\n"
       "where its blending functions reach the lifted points. One edit: the model is written once.\n"
-      "On a surface with star points (no global chart to refine in) only selections whose corners\n"
-      "need no refinement: the whole top of an earlier extrusion, whose faces extrude prints.");
+      "On a surface with star points it refines in a chart of the faces round the selection (or\n"
+      "not at all where the corners are ready: the whole top of an earlier extrusion, whose faces\n"
+      "it prints).");
   return {c, [o] { return run_extrude(*o); }};
 }
 

@@ -191,6 +191,15 @@ TEST_P(StarCache, TheNormalAtTheStarPointIsTheTangentPlanes) {
   }
 }
 
+// The star layer takes spoke intervals equal to the knot tolerance as equal, as validate does.
+TEST(StarCacheIntervals, EqualToTheKnotToleranceIsEqual) {
+  // One interval of 3 further out: the knot tolerance is 3e-12.
+  const testing::StarNet net = testing::make_star_net(5, false, 6, 7, [](int k, int i, double d) {
+    return k == 2 && i == 0 ? 1 + 2e-12 : k == 0 && i == 4 ? 3.0 : d;
+  });
+  EXPECT_NO_THROW(BezierMesh{net.ts});
+}
+
 INSTANTIATE_TEST_SUITE_P(Valences, StarCache,
                          ::testing::Combine(::testing::Values(3, 5, 6), ::testing::Bool()));
 

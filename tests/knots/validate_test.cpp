@@ -592,6 +592,21 @@ TEST(ValidateStarRegion, EachBrokenPreconditionIsExplained) {
             std::string::npos);
 }
 
+// Equal to the knot tolerance is equal, as for knot lines: intervals that are differences of knot
+// coordinates (the refinement round an extrusion's corners) differ by their rounding.
+TEST(ValidateStarRegion, IntervalsEqualToTheKnotToleranceAreEqual) {
+  auto with_spoke = [](double d0) {
+    // One interval of 3 further out: the knot tolerance is 3e-12.
+    return testing::make_star_net(5, false, 6, 7, [d0](int k, int i, double d) {
+      return k == 2 && i == 0 ? d0 : k == 0 && i == 4 ? 3.0 : d;
+    });
+  };
+  const auto close = with_spoke(1 + 2e-12);  // unequal as a relative 1e-12, equal as knots
+  EXPECT_TRUE(of_kind(validate(close.ts), ViolationKind::kStarRegion).empty());
+  const auto apart = with_spoke(1 + 1e-9);
+  EXPECT_EQ(of_kind(validate(apart.ts), ViolationKind::kStarRegion).size(), 1u);
+}
+
 TEST(ValidateReport, RequireValidListsTheErrorsOnly) {
   const TSpline ts = star_with_face_sum_error();
   const auto all = validate(ts);

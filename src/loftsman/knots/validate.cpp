@@ -140,6 +140,11 @@ namespace {
 template <class Add>
 void check_star_regions(const TMesh& m, const KnotData& k, Add& add) {
   std::vector<int> owner(m.n_faces(), -1);  // the star point whose rings hold the face
+  // Equal intervals: to the knot tolerance of the largest, as knot lines are the same (intervals
+  // that are differences of knot coordinates differ by their rounding).
+  double largest = 0;
+  for (double d : k.intervals) largest = std::max(largest, d);
+  const double equal = tol::kKnotRelative * largest;
   for (std::size_t i = 0; i < m.n_vertices(); ++i) {
     const VertexId v(i);
     if (m.is_isolated(v) || !m.is_star(v)) continue;
@@ -161,7 +166,7 @@ void check_star_regions(const TMesh& m, const KnotData& k, Add& add) {
       ring1.push_back(m.face(e));
       const double d = k.interval(TMesh::edge(e));
       if (d0 < 0) d0 = d;
-      if (std::abs(d - d0) > tol::kKnotRelative * std::max(d, d0)) d1 = d;
+      if (std::abs(d - d0) > equal) d1 = d;
     });
     if (!corners) {
       fail("it lies on the side of a face; it must be a corner of every face around it");

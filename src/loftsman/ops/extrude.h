@@ -14,9 +14,11 @@
 /// height follows the extrusion's length. The ring's control points lie on straight lines from
 /// the outline to its lifted copy, at the rows' parameter fractions.
 ///
-/// A surface with star points has no global chart to refine in; there the corners must already be
-/// ready (every edge at every corner of one interval h, as on the whole top of an earlier
-/// extrusion, whose corners carry the grid they were refined to), and nothing is refined.
+/// A surface with star points has no global chart to refine in. Corners that are ready as they are
+/// (as on the whole top of an earlier extrusion, whose corners carry the grid they were refined
+/// to) need nothing; otherwise the faces round the selection, without the star points' own, are
+/// refined as a T-spline of their own, which has a chart, and put back, checked against the
+/// surface.
 ///
 /// The surface outside the selection keeps its control points; it changes only where its
 /// blending functions reach the lifted ones, as in any extrusion. The result is checked by
@@ -57,7 +59,7 @@ struct ExtrudeReport {
 
 /// Why `ts` cannot be extruded so (no faces, an unknown or repeated face, faces touching the
 /// outline or each other only at a corner, a zero or not finite displacement, a corner on a
-/// crease, corners that need refinement on a surface without a global chart, or a result the
+/// crease, corners to refine among faces that have no chart of their own, or a result the
 /// star-point construction does not cover),
 /// or empty when it can. Builds the result to know, so it costs as much as extrude().
 std::string check_extrude(const TSpline& ts, const ExtrudeOptions& options);

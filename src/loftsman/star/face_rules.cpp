@@ -125,11 +125,12 @@ class Rules {
         r += len[(i + 2) % 4] * len[(i + 3) % 4] * inner_at_corner(fan[i]);
       return r / ((len[0] + len[2]) * (len[1] + len[3]));
     }
-    // A star point: the uniform rule, which needs its edges equal.
+    // A star point: the uniform rule, which needs its edges equal (to the knot tolerance, as
+    // knot lines are: intervals from differences of knot coordinates differ by their rounding).
     const double d0 = k_.interval(TMesh::edge(fan[0]));
     for (HalfedgeId e : fan) {
       const double d = k_.interval(TMesh::edge(e));
-      if (std::abs(d - d0) > 1e-12 * std::max(d, d0))
+      if (std::abs(d - d0) > 2 * fr_.tolerance)
         throw InvalidModel("star point " + std::to_string(v.idx()) +
                            " has unequal knot intervals on its edges (" + std::to_string(d0) +
                            " and " + std::to_string(d) + "); the star-point rules need them equal");
