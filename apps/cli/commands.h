@@ -93,6 +93,7 @@ int run_loft(const LoftCliOptions& o);
 
 struct DemoOptions {
   std::string dir = "loftsman-demo";
+  std::string variant = "motor-yacht";  ///< motor-yacht (two surfaces) or catamaran (one)
 };
 int run_demo(const DemoOptions& o);
 

@@ -5,9 +5,11 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "loftsman/examples/catamaran.h"
 #include "loftsman/examples/demo_hull.h"
 #include "loftsman/extract/nurbs.h"
 #include "loftsman/io/json_io.h"
+#include "loftsman/io_occt/cad_export.h"
 
 namespace loftsman::cli {
 
@@ -41,10 +43,37 @@ std::string economy_table() {
   return out;
 }
 
+// The catamaran as built, and as the NURBS patches its exact conversion writes (with knots
+// lowered where exact, as export does): one T-spline against the patches the same shape needs.
+std::string catamaran_table() {
+  const CatamaranSteps st = make_catamaran_steps();
+  std::string out = "\ncatamaran                        T-spline   NURBS (patches)   ratio\n";
+  for (const auto& [step, ts] :
+       {std::pair<const char*, const TSpline*>{"wet deck sheet", &st.sheet},
+        {"+ demihulls extruded (exact)", &st.extruded},
+        {"  shaped into hull sections", &st.final_surface}}) {
+    const std::vector<NurbsPatch> patches = to_nurbs(*ts);
+    const std::size_t t = ts->n_control_points(), n = exported_control_points(patches);
+    char line[160];
+    std::snprintf(line, sizeof line, "%-32s %8zu %7zu (%zu)   %9.2f\n", step, t, n, patches.size(),
+                  static_cast<double>(t) / static_cast<double>(n));
+    out += line;
+  }
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "the extrusion: %zu star points, %zu control points of exact refinement round the "
+                "outlines' corners, a ring of %zu faces in %zu rows\n",
+                st.extrusion.star_points.size(), st.extrusion.refined, st.extrusion.ring_faces,
+                st.extrusion.rows.size());
+  return out + line;
+}
+
 }  // namespace
 
 int run_demo(const DemoOptions& o) {
-  const Model model = make_demo_model();
+  const bool cat = o.variant == "catamaran";
+  const Model model = cat ? make_catamaran_model() : make_demo_model();
+  const std::string stem = cat ? "catamaran" : "demo_hull";
   bool valid = true;
   for (const SurfaceReport& r : validate(model))
     for (const Violation& v : r.violations) {
@@ -54,33 +83,33 @@ int run_demo(const DemoOptions& o) {
     }
   if (!valid) {
     std::cout.flush();
-    throw CliError(
-        "demo", "the built-in demo hull is invalid; this is a bug in Loftsman, please report it");
+    throw CliError("demo",
+                   "the built-in demo is invalid; this is a bug in Loftsman, please report it");
   }
 
   const std::filesystem::path dir(o.dir);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw CliError(dir.string(), "cannot create the output directory: " + ec.message());
-  const std::filesystem::path file = dir / "demo_hull.tspline.json";
+  const std::filesystem::path file = dir / (stem + ".tspline.json");
   write_model(model, file);
 
   // Summarise what was written, read back: the file, not the in-memory model, is the product.
   const Model written = load_model(file);
   std::cout << format_summary(summarize(written, file.string()));
-  std::cout << economy_table();
+  std::cout << (cat ? catamaran_table() : economy_table());
   std::cout << "\nwrote " << file.string() << "\n";
   const auto surfaces = select_surfaces(written, "", file.string());
   for (const char* ext : {".igs", ".step", ".glb"})
-    std::cout << export_surfaces(written, surfaces, dir / (std::string("demo_hull") + ext),
-                                 std::nullopt);
-  // The hull report at the design waterline the demo hull is drawn for (1.2 m), KG 1.3 m.
+    std::cout << export_surfaces(written, surfaces, dir / (stem + ext), std::nullopt);
+  // The hull report at the design waterline each is drawn for: the motor yacht 1.2 m, KG 1.3 m;
+  // the catamaran 2.0 m, KG 6 m.
   ReportOptions ro;
   ro.model = file.string();
   ro.dir = dir.string();
-  ro.draft = 1.2;
-  ro.kg = 1.3;
-  ro.speeds = std::array<double, 3>{4, 16, 13};
+  ro.draft = cat ? 2.0 : 1.2;
+  ro.kg = cat ? 6.0 : 1.3;
+  ro.speeds = cat ? std::array<double, 3>{10, 30, 11} : std::array<double, 3>{4, 16, 13};
   const std::string index = write_report(load_hull(file.string()), file.string(), ro);
   std::cout << "wrote " << index
             << ": hull report with its SVG plots (hydrostatics, curves of form, sectional "

@@ -148,15 +148,20 @@ Command register_import(CLI::App& app) {
 
 Command register_demo(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
-  auto* c = app.add_subcommand("demo", "Build the demo half hull and write it to DIR");
+  auto* c = app.add_subcommand("demo", "Build a demo hull and write it to DIR");
   c->add_option("-o,--output", o->dir, "output directory, created if missing")
       ->type_name("DIR")
       ->capture_default_str();
+  c->add_option("--variant", o->variant, "motor-yacht or catamaran")
+      ->check(CLI::IsMember({"motor-yacht", "catamaran"}))
+      ->capture_default_str();
   c->footer(
-      "Builds a 12 m motor-yacht half hull (a T-spline with T-junctions at the bow, a refined\n"
-      "bow row and a disappearing chine) and its cambered deck, validates them, writes\n"
-      "DIR/demo_hull.tspline.json, its IGES, STEP and GLB exports and the hull report\n"
-      "(DIR/index.html), and prints the summary and the control-point economy.");
+      "motor-yacht: a 12 m half hull (a T-spline with T-junctions at the bow, a refined bow row\n"
+      "and a disappearing chine) and its cambered deck, as DIR/demo_hull.*.\n"
+      "catamaran: a 90 m catamaran, both demihulls and the wet deck as ONE T-spline with 16 star\n"
+      "points (the demihulls extruded from the wet deck), as DIR/catamaran.*.\n"
+      "Each is validated and written with its IGES, STEP and GLB exports and the hull report\n"
+      "(DIR/index.html); the summary and the control-point economy are printed.");
   return {c, [o] { return run_demo(*o); }};
 }
 

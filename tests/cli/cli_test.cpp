@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "loftsman/eval/evaluator.h"
+#include "loftsman/examples/catamaran.h"
 #include "loftsman/examples/demo_hull.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/knots/builders.h"
@@ -185,6 +186,21 @@ TEST_F(Cli, DemoWritesAValidModelThatReadsBack) {
   const Model ref = make_demo_model();
   ASSERT_EQ(m.surfaces.size(), ref.surfaces.size());
   EXPECT_EQ(m.surfaces[0].surface.points(), ref.surfaces[0].surface.points());
+}
+
+TEST_F(Cli, DemoCatamaranIsOneSurfaceWithItsExportsAndReport) {
+  const std::string out_dir = path("cat");
+  const Result r = run("demo --variant catamaran -o " + quote(out_dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"catamaran.tspline.json", "catamaran.igs", "catamaran.step",
+                        "catamaran.glb", "index.html", "lines.svg", "gz.svg"})
+    EXPECT_TRUE(fs::exists(fs::path(out_dir) / f)) << f;
+  EXPECT_NE(r.out.find("16 star points"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 sewn shell"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("T-spline   NURBS (patches)"), std::string::npos) << r.out;
+  const Model m = read_model(fs::path(out_dir) / "catamaran.tspline.json");
+  ASSERT_EQ(m.surfaces.size(), 1u);
+  EXPECT_EQ(m.surfaces[0].surface.points(), make_catamaran_model().surfaces[0].surface.points());
 }
 
 TEST_F(Cli, DemoDefaultDirectoryIsLoftsmanDemo) {

@@ -653,17 +653,18 @@ Plan plan(const TSpline& ts, const ExtrudeOptions& o) {
   TSpline fine;
   std::vector<char> selected;
   double h = 0;
+  // Corners that are ready as they are (a grid of one spacing round them, as on the whole top of
+  // an earlier extrusion or a mesh drawn for it) need no refinement.
+  if (corners_ready(ts, corner_ids, h).empty()) {
+    Plan as_is = build(ts, o, picked, ts, picked, h);
+    if (as_is.why.empty()) return as_is;
+  }
   if (ts.parameterization_result().ok) {
     out.why = refine_round_corners(ts, o, corner_ids, fine, selected, h);
     if (!out.why.empty()) return out;
     return build(ts, o, picked, fine, selected, h);
   }
-  // No chart. Corners that are ready as they are (the whole top of an earlier extrusion) need
-  // nothing; otherwise refine in a chart made of the faces round the selection and put them back.
-  if (corners_ready(ts, corner_ids, h).empty()) {
-    Plan as_is = build(ts, o, picked, ts, picked, h);
-    if (as_is.why.empty()) return as_is;
-  }
+  // No chart: refine in a chart made of the faces round the selection and put them back.
   Part part;
   out.why = part_round(ts, picked, kPartRings, part);
   if (!out.why.empty()) return out;
