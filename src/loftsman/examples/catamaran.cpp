@@ -18,6 +18,8 @@ constexpr double kWetDeck = 3.7;                     // wet deck above the keel
 constexpr double kDeadrise = 0.25;                   // bottom rise per unit of half-width
 constexpr double kBowLength = 18.0;                  // the bow's fine entrance, from the stem aft
 constexpr double kForefoot = 2.6;                    // keel height at the stem
+constexpr double kTransomRake = 1.0;                 // keel forward of the wet deck at the transom
+constexpr double kRakeReach = 4.0;                   // length over which the rake fades out
 constexpr int kLengthSpans = 22, kHullSpans = 4, kTunnelSpans = 6;
 
 // Clamped cubic knots through the given lines, and the Greville abscissae of their points.
@@ -60,7 +62,10 @@ Point3 shaped(const Point3& p) {
   const double keel = kForefoot * bow * bow;
   const double z = kWetDeck - depth * (kWetDeck - keel) +
                    (depth > 0.999 ? kDeadrise * half * std::abs(eta) : 0.0);
-  return {p.x, side * (centre + eta * half * width), z};
+  // A raked transom: the bottom set forward of the wet deck, fading out over kRakeReach (so the
+  // transom is not a plane of constant x, which station 0 would cut along its whole face).
+  const double rake = kTransomRake * depth * std::max(0.0, 1 - (p.x - kAft) / kRakeReach);
+  return {p.x + rake, side * (centre + eta * half * width), z};
 }
 
 }  // namespace
