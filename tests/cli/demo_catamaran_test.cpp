@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <map>
+#include <regex>
+#include <string>
 
 #include "loftsman/examples/catamaran.h"
 #include "loftsman/hull/hydrostatics.h"
+#include "loftsman/hull/lines_plan.h"
 #include "loftsman/hull/stability.h"
 #include "loftsman/knots/validate.h"
 
@@ -50,6 +53,25 @@ TEST(DemoCatamaran, FloatsUprightOnItsTwoDemihulls) {
   ASSERT_EQ(gz.size(), 2u);
   EXPECT_NEAR(gz[0].gz, 0.0, 1e-9);
   EXPECT_GT(gz[1].gz, 0.0);
+}
+
+// The lines plan's default buttocks run through the demihulls (10.25 < |y| < 13), not the
+// tunnel between them, so the profile shows the keel, the transom and the forefoot.
+TEST(DemoCatamaran, TheLinesPlansButtocksCrossTheDemihulls) {
+  const Model m = make_catamaran_model();
+  const HullModel hull = HullModel::from_tsplines({m.surfaces[0].surface}, false);
+  LinesPlanOptions o;
+  o.design_draft = 2.0;
+  const std::string svg = lines_plan_svg(hull, o);
+  const std::regex y("class=\"buttock\" data-y=\"([-0-9.e]+)\"");
+  int n = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), y); it != std::sregex_iterator();
+       ++it, ++n) {
+    const double b = std::stod((*it)[1]);
+    EXPECT_GT(b, 10.25);
+    EXPECT_LT(b, 13.0);
+  }
+  EXPECT_GT(n, 0);
 }
 
 }  // namespace

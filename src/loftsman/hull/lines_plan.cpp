@@ -239,8 +239,16 @@ std::string lines_plan_svg(const HullModel& hull, const LinesPlanOptions& opt) {
   if (wls.empty())
     for (int k = 1; k * T / 4 < zmax - 1e-9 * hull.size(); ++k) wls.push_back(k * T / 4);
   std::vector<double> bls = opt.buttocks;
-  if (bls.empty())
-    for (int k = 1; k <= 3; ++k) bls.push_back(k * beam / 8);
+  if (bls.empty()) {
+    // Evenly across the design waterplane's half breadth, from its innermost |y| (0 for a
+    // monohull, the demihulls' inboard sides for a catamaran, whose tunnel no buttock should
+    // spend itself in) to B / 2.
+    double inner = beam / 2;
+    for (const Polyline& c : symmetric_plane_curves(hull, plane_z(T), opt.sections))
+      for (const Point3& q : c) inner = std::min(inner, std::abs(q.y));
+    if (inner < 0.1 * beam / 2) inner = 0;
+    for (int k = 1; k <= 3; ++k) bls.push_back(inner + k * (beam / 2 - inner) / 4);
+  }
 
   // Scale and layout (mm on paper): profile top left, half-breadth plan under it, body plan right
   // of the profile, title block in the bottom right corner of the sheet (below the body plan, or

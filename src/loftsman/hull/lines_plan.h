@@ -34,7 +34,10 @@ struct LinesPlanOptions {
   int stations = 10;                 ///< stations 0 (AP) .. n (FP), spaced Lpp / n
   std::vector<double> station_x{};   ///< explicit stations (x, model units) instead
   std::vector<double> waterlines{};  ///< z values; default T/4 steps from T/4 to the top
-  std::vector<double> buttocks{};    ///< |y| values; default B/8, B/4, 3B/8 (B at the DWL)
+  /// |y| values; default a quarter, a half and three quarters of the way across the design
+  /// waterplane's half breadth from its innermost |y|: B/8, B/4, 3B/8 for a monohull (B at the
+  /// DWL), through the demihulls for a catamaran.
+  std::vector<double> buttocks{};
   bool bow_at_plus_x = true;         ///< the model's bow direction: +x (default) or -x forward
   bool bow_right = true;             ///< drawing: bow to the right (traditional) or to the left
   double scale = 0;  ///< N of 1:N; 0 picks the largest standard scale that fits the sheet
