@@ -333,7 +333,11 @@ StabilityAssessment assess_intact_stability(const HullModel& hull, const Stabili
                                                                  double whole, int depth) {
     const double mid = 0.5 * (from + to);
     const double left = rule(from, mid), right = rule(mid, to);
-    if (std::abs(left + right - whole) <= co.area_tolerance || depth >= 12) return left + right;
+    // The tolerance is absolute, but never below the rounding of GZ itself (about 1e-12 of it): on
+    // a large hull (GZ ~10 m) 1e-11 m rad cannot be met, and every piece would be halved to the
+    // depth limit (a 90 m catamaran took 10,000 equilibrium solves).
+    const double tol = std::max(co.area_tolerance, 1e-10 * std::abs(left + right));
+    if (std::abs(left + right - whole) <= tol || depth >= 12) return left + right;
     return adapt(from, mid, left, depth + 1) + adapt(mid, to, right, depth + 1);
   };
   auto area = [&](double from, double to) {

@@ -119,7 +119,9 @@ struct CriteriaOptions {
   double max_heel_deg = 90;  ///< the curve is searched for its maximum and vanishing up to here
   double step_deg = 1;       ///< sampling step for the maximum and the vanishing angle
   int gauss_points = 8;      ///< per piece of the area integrals (5 deg, halved adaptively)
-  double area_tolerance = 1e-11;  ///< m rad: a piece is halved until its halves agree to this
+  /// m rad: a piece is halved until its halves agree to this, or to 1e-10 of the piece's area
+  /// where that is larger (the rounding of GZ on a large hull).
+  double area_tolerance = 1e-11;
   bool to_port = false;           ///< heel to port (negative heel) instead of starboard
 };
 
