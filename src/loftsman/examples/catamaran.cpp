@@ -20,7 +20,7 @@ constexpr double kBowLength = 18.0;                  // the bow's fine entrance,
 constexpr double kForefoot = 2.6;                    // keel height at the stem
 constexpr double kTransomRake = 1.0;                 // keel forward of the wet deck at the transom
 constexpr double kRakeReach = 4.0;                   // length over which the rake fades out
-constexpr int kLengthSpans = 22, kHullSpans = 4, kTunnelSpans = 6;
+constexpr int kLengthSpans = 16, kHullSpans = 4, kTunnelSpans = 4;
 
 // Clamped cubic knots through the given lines, and the Greville abscissae of their points.
 std::vector<double> clamped(const std::vector<double>& lines) {
