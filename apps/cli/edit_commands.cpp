@@ -154,7 +154,13 @@ int run_refine(const RefineCliOptions& o) {
 int run_extrude(const ExtrudeCliOptions& o) {
   EditTarget t(o.model, o.surface, o.output);
   ExtrudeOptions x;
-  for (std::size_t f : o.faces) x.faces.push_back(FaceId(f));
+  const std::size_t n_faces = t.editor().surface().mesh().n_faces();
+  for (std::size_t f : o.faces) {
+    if (f >= n_faces)
+      t.refuse_if("there is no face " + std::to_string(f) + " (the surface has " +
+                  std::to_string(n_faces) + " faces)");
+    x.faces.push_back(FaceId(static_cast<std::uint32_t>(f)));
+  }
   if (o.by) x.by = Vec3{(*o.by)[0], (*o.by)[1], (*o.by)[2]};
   if (o.distance) x.distance = *o.distance;
   t.refuse_if(t.editor().check_extrude(x));
@@ -163,8 +169,12 @@ int run_extrude(const ExtrudeCliOptions& o) {
   for (VertexId v : r.star_points) ++valences[t.editor().surface().mesh().valence(v)];
   std::cout << "extruded " << o.faces.size() << (o.faces.size() == 1 ? " face" : " faces")
             << " of '" << t.surface_name() << "': a ring of " << r.ring_faces << " faces in "
-            << r.rows.size() << " rows; star points";
-  for (const auto& [n, count] : valences) std::cout << " " << count << " of valence " << n;
+            << r.rows.size() << " rows; star points:";
+  const char* sep = " ";
+  for (const auto& [n, count] : valences) {
+    std::cout << sep << count << " of valence " << n;
+    sep = ", ";
+  }
   std::cout << "; " << r.refined << " control points added first by exact refinement (spacing "
             << r.spacing << " round each corner)\n"
             << "lifted faces (extrude them again with --faces):";

@@ -245,7 +245,7 @@ TEST_F(Cli, ExtrudeMakesStarPointsAndRefusesWithAReason) {
   const Result r =
       run("extrude " + quote(model) + " --surface hull --faces 60 --distance 0.2 -o " + quote(out));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("star points 4 of valence 3 4 of valence 5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("star points: 4 of valence 3, 4 of valence 5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("analysis-suitable n/a (star points)"), std::string::npos) << r.out;
   const Model extruded = read_model(out);
   const TSpline& hull = hull_of(extruded);
@@ -258,7 +258,10 @@ TEST_F(Cli, ExtrudeMakesStarPointsAndRefusesWithAReason) {
   const Result step = run("export " + quote(out) + " --surface hull -o " + quote(path("e.step")));
   ASSERT_EQ(step.code, 0) << step.err;
   EXPECT_NE(step.out.find("1 sewn shell"), std::string::npos) << step.out;
-  // Refusals: a face on the outline, a second extrusion, no displacement (usage).
+  // Refusals: a face that does not exist (also past 2^32), a face on the outline, no
+  // displacement (usage).
+  expect_one_line_error(
+      run("extrude " + quote(model) + " --surface hull --faces 4294967356 --by 0 0 1"), model);
   expect_one_line_error(
       run("extrude " + quote(model) + " --surface hull --faces 40 --distance 0.2 -o " +
           quote(path("x.tspline.json"))),
@@ -271,7 +274,7 @@ TEST_F(Cli, ExtrudeMakesStarPointsAndRefusesWithAReason) {
   const Result again = run("extrude " + quote(out) + " --surface hull --faces" + top +
                            " --by 0 0.1 0 -o " + quote(path("twice.tspline.json")));
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_NE(again.out.find("star points 4 of valence 3 4 of valence 5"), std::string::npos)
+  EXPECT_NE(again.out.find("star points: 4 of valence 3, 4 of valence 5"), std::string::npos)
       << again.out;
   const std::string first = top.substr(0, top.find(' ', 1));
   expect_one_line_error(run("extrude " + quote(out) + " --surface hull --faces" + first +
