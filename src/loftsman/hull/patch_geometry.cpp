@@ -174,15 +174,18 @@ std::array<double, 4> restrict_net(const ScalarNet& c, double at, bool along_v) 
   return out;
 }
 
-std::vector<double> bernstein_roots(const std::array<double, 4>& c) {
-  std::vector<double> roots;
+CubicRoots bernstein_roots(const std::array<double, 4>& c) {
+  CubicRoots roots;
   if (c[0] == 0 && c[1] == 0 && c[2] == 0 && c[3] == 0) return roots;
-  // Break [0, 1] at the roots of the derivative (a quadratic) into monotone pieces.
+  // Break [0, 1] at the roots of the derivative (a quadratic) into monotone pieces: at most
+  // three, each holding at most one root (a root at a turning point ends the piece before it
+  // with a zero, which brackets nothing), so three roots at most.
   const double e0 = c[1] - c[0], e1 = c[2] - c[1], e2 = c[3] - c[2];
   const double qa = e0 - 2 * e1 + e2, qb = 2 * (e1 - e0), qc = e0;
-  std::vector<double> cuts{0.0};
+  std::array<double, 4> cuts{0.0};
+  std::size_t n = 1;
   auto add_cut = [&](double x) {
-    if (x > 0 && x < 1) cuts.push_back(x);
+    if (x > 0 && x < 1) cuts[n++] = x;
   };
   const double scale = std::max({std::abs(qa), std::abs(qb), std::abs(qc)});
   if (std::abs(qa) > 1e-14 * scale) {
@@ -195,13 +198,16 @@ std::vector<double> bernstein_roots(const std::array<double, 4>& c) {
   } else if (qb != 0) {
     add_cut(-qc / qb);
   }
-  std::sort(cuts.begin(), cuts.end());
-  cuts.push_back(1.0);
-  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+  if (n == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);  // the derivative's two roots
+  cuts[n++] = 1.0;
+  auto add = [&](double r) {
+    if (roots.n < roots.x.size()) roots.x[roots.n++] = r;
+  };
+  for (std::size_t k = 0; k + 1 < n; ++k) {
     const double a = cuts[k], b = cuts[k + 1];
     const double fa = bernstein_value(c, a), fb = bernstein_value(c, b);
-    if (k > 0 && fa == 0) roots.push_back(a);  // a root exactly at a turning point
-    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) roots.push_back(bracketed_root(c, a, b, fa));
+    if (k > 0 && fa == 0) add(a);  // a root exactly at a turning point
+    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) add(bracketed_root(c, a, b, fa));
   }
   return roots;
 }

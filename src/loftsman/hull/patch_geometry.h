@@ -46,9 +46,20 @@ double bernstein_value(const std::array<double, 4>& c, double x);
 /// Row (j fixed) or column (i fixed) of the net restricted at u (along_v = true: the cubic in v at
 /// u; false: the cubic in u at v).
 std::array<double, 4> restrict_net(const ScalarNet& c, double at, bool along_v);
+/// The at most three roots of a cubic, held without allocating: the wetted integrator finds them
+/// at every Gauss abscissa.
+struct CubicRoots {
+  std::array<double, 3> x{};
+  std::size_t n = 0;
+  std::size_t size() const { return n; }
+  double operator[](std::size_t i) const { return x[i]; }
+  const double* begin() const { return x.data(); }
+  const double* end() const { return x.data() + n; }
+};
+
 /// The real roots in (0, 1) of a cubic given by Bernstein coefficients, ascending, each to full
 /// precision (monotone pieces between the derivative's roots, safeguarded Newton). A polynomial
 /// that is identically zero has no roots reported.
-std::vector<double> bernstein_roots(const std::array<double, 4>& c);
+CubicRoots bernstein_roots(const std::array<double, 4>& c);
 
 }  // namespace loftsman

@@ -211,22 +211,27 @@ class PatchIntegrator {
       e1[static_cast<std::size_t>(k)] =
           along_v ? c[static_cast<std::size_t>(k + 12)] : c[static_cast<std::size_t>(3 + 4 * k)];
     }
-    std::vector<double> cuts{0.0, 1.0};
-    for (double r : bernstein_roots(e0)) cuts.push_back(r);
-    for (double r : bernstein_roots(e1)) cuts.push_back(r);
-    std::sort(cuts.begin(), cuts.end());
+    // Fixed arrays, not vectors: this runs for every patch the waterline crosses, and the inner
+    // roots at every Gauss abscissa.
+    std::array<double, 8> cuts{0.0, 1.0};
+    std::size_t n_cuts = 2;
+    for (double r : bernstein_roots(e0)) cuts[n_cuts++] = r;
+    for (double r : bernstein_roots(e1)) cuts[n_cuts++] = r;
+    for (std::size_t i = 1; i < n_cuts; ++i)  // insertion sort of at most 8
+      for (std::size_t j = i; j > 0 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
     const std::size_t n = g_.x.size();
     const double hu = u1 - u0, hv = v1 - v0;
-    for (std::size_t m = 0; m + 1 < cuts.size(); ++m) {
+    for (std::size_t m = 0; m + 1 < n_cuts; ++m) {
       const double a = cuts[m], b = cuts[m + 1];
       if (!(b > a)) continue;
       for (std::size_t k = 0; k < n; ++k) {
         const double x = a + (b - a) * g_.x[k], wx = (b - a) * g_.w[k];
         const std::array<double, 4> inner = restrict_net(c, x, along_v);
-        std::vector<double> ends{0.0};
-        for (double r : bernstein_roots(inner)) ends.push_back(r);
-        ends.push_back(1.0);
-        for (std::size_t q = 0; q + 1 < ends.size(); ++q) {
+        std::array<double, 5> ends{0.0};
+        std::size_t n_ends = 1;
+        for (double r : bernstein_roots(inner)) ends[n_ends++] = r;
+        ends[n_ends++] = 1.0;
+        for (std::size_t q = 0; q + 1 < n_ends; ++q) {
           const double p0 = ends[q], p1 = ends[q + 1];
           if (!(p1 > p0) || !(bernstein_value(inner, 0.5 * (p0 + p1)) < 0)) continue;
           for (std::size_t l = 0; l < n; ++l) {
