@@ -1,6 +1,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <system_error>
 
 #include "cli_common.h"
@@ -15,15 +16,14 @@ namespace loftsman::cli {
 
 namespace {
 
-std::size_t nurbs_points(const TSpline& ts) {
-  std::size_t n = 0;
-  for (const NurbsPatch& p : to_nurbs(ts)) n += p.n_control_points();
-  return n;
+// NURBS control points as IGES/STEP export writes the exact conversion (knots lowered where
+// exact), as 'info' and the editing commands count them.
+std::size_t nurbs_points(const std::vector<NurbsPatch>& patches) {
+  return exported_control_points(patches);
 }
 
 // How the demo surface was built, with its control points against the exact NURBS's at each step.
-std::string economy_table() {
-  const DemoSteps st = make_demo_steps();
+std::string economy_table(const DemoSteps& st) {
   const struct {
     const char* step;
     const TSpline* ts;
@@ -34,7 +34,7 @@ std::string economy_table() {
               {"  chine row pushed out", &st.final_surface}};
   std::string out = "\nhull control-point economy       T-spline   NURBS   ratio\n";
   for (const auto& r : rows) {
-    const std::size_t t = r.ts->n_control_points(), n = nurbs_points(*r.ts);
+    const std::size_t t = r.ts->n_control_points(), n = nurbs_points(to_nurbs(*r.ts));
     char line[128];
     std::snprintf(line, sizeof line, "%-32s %8zu %7zu   %.2f\n", r.step, t, n,
                   static_cast<double>(t) / static_cast<double>(n));
@@ -43,17 +43,16 @@ std::string economy_table() {
   return out;
 }
 
-// The catamaran as built, and as the NURBS patches its exact conversion writes (with knots
-// lowered where exact, as export does): one T-spline against the patches the same shape needs.
-std::string catamaran_table() {
-  const CatamaranSteps st = make_catamaran_steps();
+// The catamaran as built, and as the NURBS patches its exact conversion writes: one T-spline
+// against the patches the same shape needs.
+std::string catamaran_table(const CatamaranSteps& st) {
   std::string out = "\ncatamaran                        T-spline   NURBS (patches)   ratio\n";
   for (const auto& [step, ts] :
        {std::pair<const char*, const TSpline*>{"wet deck sheet", &st.sheet},
         {"+ demihulls extruded (exact)", &st.extruded},
         {"  shaped into hull sections", &st.final_surface}}) {
     const std::vector<NurbsPatch> patches = to_nurbs(*ts);
-    const std::size_t t = ts->n_control_points(), n = exported_control_points(patches);
+    const std::size_t t = ts->n_control_points(), n = nurbs_points(patches);
     char line[160];
     std::snprintf(line, sizeof line, "%-32s %8zu %7zu (%zu)   %9.2f\n", step, t, n, patches.size(),
                   static_cast<double>(t) / static_cast<double>(n));
@@ -72,7 +71,14 @@ std::string catamaran_table() {
 
 int run_demo(const DemoOptions& o) {
   const bool cat = o.variant == "catamaran";
-  const Model model = cat ? make_catamaran_model() : make_demo_model();
+  // Each built once: the model and the table of its steps come from the same steps.
+  std::optional<CatamaranSteps> cat_steps;
+  std::optional<DemoSteps> demo_steps;
+  if (cat)
+    cat_steps = make_catamaran_steps();
+  else
+    demo_steps = make_demo_steps();
+  const Model model = cat ? make_catamaran_model(*cat_steps) : make_demo_model(*demo_steps);
   const std::string stem = cat ? "catamaran" : "demo_hull";
   bool valid = true;
   for (const SurfaceReport& r : validate(model))
@@ -97,7 +103,7 @@ int run_demo(const DemoOptions& o) {
   // Summarise what was written, read back: the file, not the in-memory model, is the product.
   const Model written = load_model(file);
   std::cout << format_summary(summarize(written, file.string()));
-  std::cout << (cat ? catamaran_table() : economy_table());
+  std::cout << (cat ? catamaran_table(*cat_steps) : economy_table(*demo_steps));
   std::cout << "\nwrote " << file.string() << "\n";
   const auto surfaces = select_surfaces(written, "", file.string());
   for (const char* ext : {".igs", ".step", ".glb"})

@@ -163,8 +163,14 @@ int run_extrude(const ExtrudeCliOptions& o) {
   }
   if (o.by) x.by = Vec3{(*o.by)[0], (*o.by)[1], (*o.by)[2]};
   if (o.distance) x.distance = *o.distance;
-  t.refuse_if(t.editor().check_extrude(x));
-  const ExtrudeReport r = t.editor().extrude(x);
+  // The check builds the whole result (check_extrude), so refuse on the edit's own reason
+  // instead of paying for it twice.
+  ExtrudeReport r;
+  try {
+    r = t.editor().extrude(x);
+  } catch (const InvalidInput& e) {
+    t.refuse_if(e.what());
+  }
   std::map<int, int> valences;
   for (VertexId v : r.star_points) ++valences[t.editor().surface().mesh().valence(v)];
   std::cout << "extruded " << o.faces.size() << (o.faces.size() == 1 ? " face" : " faces")

@@ -31,8 +31,7 @@ std::vector<double> clamped(const std::vector<double>& lines) {
 }
 std::vector<double> greville(const std::vector<double>& k) {
   std::vector<double> g;
-  for (std::size_t i = 0; i + 4 < k.size() + 0; ++i)
-    g.push_back((k[i + 1] + k[i + 2] + k[i + 3]) / 3);
+  for (std::size_t i = 0; i + 4 < k.size(); ++i) g.push_back((k[i + 1] + k[i + 2] + k[i + 3]) / 3);
   return g;
 }
 std::vector<double> spans(double a, double b, int n) {
@@ -131,6 +130,10 @@ CatamaranSteps make_catamaran_steps() {
 }
 
 Model make_catamaran_model() {
+  return make_catamaran_model(make_catamaran_steps());
+}
+
+Model make_catamaran_model(const CatamaranSteps& steps) {
   Model m{
       .name = "Demo catamaran",
       .units = "m",
@@ -145,7 +148,7 @@ Model make_catamaran_model() {
                     "wet deck 3.7 m above the keel."}},
       .surfaces = {},
   };
-  m.surfaces.push_back({"catamaran", make_catamaran_steps().final_surface});
+  m.surfaces.push_back({"catamaran", steps.final_surface});
   return m;
 }
 

@@ -20,7 +20,9 @@ struct CatamaranSteps {
 };
 CatamaranSteps make_catamaran_steps();
 
-/// The model: surface "catamaran", symmetry none (both demihulls), units m.
+/// The model: surface "catamaran" (the steps' final surface), symmetry none (both demihulls),
+/// units m.
+Model make_catamaran_model(const CatamaranSteps& steps);
 Model make_catamaran_model();
 
 }  // namespace loftsman

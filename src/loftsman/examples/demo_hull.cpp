@@ -219,6 +219,10 @@ TSpline make_demo_deck(const TSpline& hull, const std::vector<VertexId>& sheer) 
 }
 
 Model make_demo_model() {
+  return make_demo_model(make_demo_steps());
+}
+
+Model make_demo_model(const DemoSteps& st) {
   // Built by initialisation, not assignment: g++ 12 at -O3 raises a false -Wrestrict on
   // std::string::operator=(const char*) (GCC bug 105329).
   Model m{
@@ -236,7 +240,6 @@ Model make_demo_model() {
             "surfaces meet exactly."}},
       .surfaces = {},
   };
-  const DemoSteps st = make_demo_steps();
   m.surfaces.push_back({"hull", st.final_surface});
   m.surfaces.push_back({"deck", make_demo_deck(st.final_surface, st.sheer)});
   return m;

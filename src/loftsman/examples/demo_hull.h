@@ -28,5 +28,7 @@ TSpline make_demo_deck(const TSpline& hull, const std::vector<VertexId>& sheer);
 /// The model `loftsman demo` writes: surface "hull", the final surface of make_demo_steps(), and
 /// surface "deck" on its sheer.
 Model make_demo_model();
+/// The same from steps already made (their final surface).
+Model make_demo_model(const DemoSteps& steps);
 
 }  // namespace loftsman
