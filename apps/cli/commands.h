@@ -165,7 +165,9 @@ struct CreaseCliOptions {
 int run_crease(const CreaseCliOptions& o);
 
 struct MergeCliOptions {
-  std::string a, b, output;
+  std::vector<std::string> inputs;  ///< two models, or with joins any number (each surface a part)
+  std::vector<std::string> joins;   ///< "I:SIDE:J:SIDE", parts numbered from 1
+  std::string output;
   std::string surface_a, surface_b;
   std::string side_a = "s_max", side_b = "s_min";
   bool c2 = false, reverse = false;

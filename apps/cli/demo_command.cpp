@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "loftsman/examples/catamaran.h"
 #include "loftsman/examples/demo_hull.h"
+#include "loftsman/examples/watercraft.h"
 #include "loftsman/extract/nurbs.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/io_occt/cad_export.h"
@@ -67,19 +68,50 @@ std::string catamaran_table(const CatamaranSteps& st) {
   return out + line;
 }
 
+// The watercraft as built: the six NURBS patches, the one T-spline they join into, the seat.
+std::string watercraft_table(const WatercraftSteps& st) {
+  std::string out = "\nwatercraft                       T-spline   NURBS (patches)   ratio\n";
+  std::size_t patch_points = 0;
+  for (const TSpline& p : st.parts) patch_points += nurbs_points(to_nurbs(p));
+  char line[200];
+  std::snprintf(line, sizeof line, "%-32s %8s %7zu (%zu)\n", "six NURBS patches (box faces)", "-",
+                patch_points, st.parts.size());
+  out += line;
+  for (const auto& [step, ts] :
+       {std::pair<const char*, const TSpline*>{"+ joined at the box's corners", &st.joined},
+        {"+ seat extruded from the deck", &st.final_surface}}) {
+    const std::vector<NurbsPatch> patches = to_nurbs(*ts);
+    const std::size_t t = ts->n_control_points(), n = nurbs_points(patches);
+    std::snprintf(line, sizeof line, "%-32s %8zu %7zu (%zu)   %9.2f\n", step, t, n, patches.size(),
+                  static_cast<double>(t) / static_cast<double>(n));
+    out += line;
+  }
+  std::snprintf(line, sizeof line,
+                "the join: %zu star points of valence 3, %zu control points of exact refinement "
+                "round them (spacing %.4g); the seat: %zu more star points\n",
+                st.join.star_points.size(), st.join.refined, st.join.spacing,
+                st.seat.star_points.size() - st.join.star_points.size());
+  return out + line;
+}
+
 }  // namespace
 
 int run_demo(const DemoOptions& o) {
-  const bool cat = o.variant == "catamaran";
+  const bool cat = o.variant == "catamaran", pwc = o.variant == "watercraft";
   // Each built once: the model and the table of its steps come from the same steps.
   std::optional<CatamaranSteps> cat_steps;
+  std::optional<WatercraftSteps> pwc_steps;
   std::optional<DemoSteps> demo_steps;
   if (cat)
     cat_steps = make_catamaran_steps();
+  else if (pwc)
+    pwc_steps = make_watercraft_steps();
   else
     demo_steps = make_demo_steps();
-  const Model model = cat ? make_catamaran_model(*cat_steps) : make_demo_model(*demo_steps);
-  const std::string stem = cat ? "catamaran" : "demo_hull";
+  const Model model = cat   ? make_catamaran_model(*cat_steps)
+                      : pwc ? make_watercraft_model(*pwc_steps)
+                            : make_demo_model(*demo_steps);
+  const std::string stem = cat ? "catamaran" : pwc ? "watercraft" : "demo_hull";
   bool valid = true;
   for (const SurfaceReport& r : validate(model))
     for (const Violation& v : r.violations) {
@@ -103,19 +135,23 @@ int run_demo(const DemoOptions& o) {
   // Summarise what was written, read back: the file, not the in-memory model, is the product.
   const Model written = load_model(file);
   std::cout << format_summary(summarize(written, file.string()));
-  std::cout << (cat ? catamaran_table(*cat_steps) : economy_table(*demo_steps));
+  std::cout << (cat   ? catamaran_table(*cat_steps)
+                : pwc ? watercraft_table(*pwc_steps)
+                      : economy_table(*demo_steps));
   std::cout << "\nwrote " << file.string() << "\n";
   const auto surfaces = select_surfaces(written, "", file.string());
   for (const char* ext : {".igs", ".step", ".glb"})
     std::cout << export_surfaces(written, surfaces, dir / (stem + ext), std::nullopt);
   // The hull report at the design waterline each is drawn for: the motor yacht 1.2 m, KG 1.3 m;
-  // the catamaran 2.0 m, KG 6 m.
+  // the catamaran 2.0 m, KG 6 m; the watercraft 0.2 m (about 200 kg), KG 0.35 m.
   ReportOptions ro;
   ro.model = file.string();
   ro.dir = dir.string();
-  ro.draft = cat ? 2.0 : 1.2;
-  ro.kg = cat ? 6.0 : 1.3;
-  ro.speeds = cat ? std::array<double, 3>{10, 30, 11} : std::array<double, 3>{4, 16, 13};
+  ro.draft = cat ? 2.0 : pwc ? 0.2 : 1.2;
+  ro.kg = cat ? 6.0 : pwc ? 0.35 : 1.3;
+  ro.speeds = cat   ? std::array<double, 3>{10, 30, 11}
+              : pwc ? std::array<double, 3>{2, 10, 9}
+                    : std::array<double, 3>{4, 16, 13};
   const std::string index = write_report(load_hull(file.string()), file.string(), ro);
   std::cout << "wrote " << index
             << ": hull report with its SVG plots (hydrostatics, curves of form, sectional "

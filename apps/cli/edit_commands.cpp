@@ -280,22 +280,26 @@ const NamedSurface& pick(const Model& m, const std::string& name, const std::str
 
 }  // namespace
 
-int run_merge(const MergeCliOptions& o) {
-  const Model ma = load_model(o.a), mb = load_model(o.b);
+namespace {
+
+// Two models, merge.h's merge (the inputs were counted when the options were parsed).
+int run_merge_pair(const MergeCliOptions& o) {
+  const std::string &file_a = o.inputs[0], &file_b = o.inputs[1];
+  const Model ma = load_model(file_a), mb = load_model(file_b);
   if (ma.units != mb.units)
-    throw CliError(o.b, "its units (" + mb.units + ") differ from " + o.a + "'s (" + ma.units +
-                            "); convert one first so the seams can match");
-  const NamedSurface& a = pick(ma, o.surface_a, o.a);
-  const NamedSurface& b = pick(mb, o.surface_b, o.b);
+    throw CliError(file_b, "its units (" + mb.units + ") differ from " + file_a + "'s (" +
+                               ma.units + "); convert one first so the seams can match");
+  const NamedSurface& a = pick(ma, o.surface_a, file_a);
+  const NamedSurface& b = pick(mb, o.surface_b, file_b);
   MergeOptions opt;
   opt.continuity = o.c2 ? Continuity::kC2 : Continuity::kC0;
   opt.reverse_seam = o.reverse;
   opt.gap_tolerance = o.gap_tolerance;
-  const DomainSide sa = side_of(o.side_a, o.a), sb = side_of(o.side_b, o.b);
+  const DomainSide sa = side_of(o.side_a, file_a), sb = side_of(o.side_b, file_b);
   Editor ed(a.surface);
   if (const std::string why = ed.check_merge(sa, b.surface, sb, opt); !why.empty())
-    throw CliError(o.a, "cannot merge '" + a.name + "' (" + o.side_a + ") with '" + b.name +
-                            "' of " + o.b + " (" + o.side_b + "): " + why);
+    throw CliError(file_a, "cannot merge '" + a.name + "' (" + o.side_a + ") with '" + b.name +
+                               "' of " + file_b + " (" + o.side_b + "): " + why);
   const MergeReport r = ed.merge(sa, b.surface, sb, opt);
   std::cout.precision(3);
   std::cout << "merged '" << a.name << "' (" << r.points_a << " control points) and '" << b.name
@@ -306,6 +310,85 @@ int run_merge(const MergeCliOptions& o) {
   std::cout << "control points " << r.points_a + r.points_b << " -> " << r.points_after
             << " (as NURBS: " << r.nurbs_points << ")\n";
   Model out = ma;
+  out.surfaces.clear();
+  out.surfaces.push_back({o.name, ed.surface()});
+  write_model(out, o.output);
+  std::cout << "wrote " << o.output << "\n";
+  return 0;
+}
+
+SideJoin parse_join(const std::string& spec, std::size_t parts, const std::string& file) {
+  // The form was checked by the option's validator: I:SIDE:J:SIDE.
+  std::vector<std::string> f;
+  std::stringstream ss(spec);
+  for (std::string x; std::getline(ss, x, ':');) f.push_back(x);
+  SideJoin j;
+  const unsigned long a = std::stoul(f[0]), b = std::stoul(f[2]);
+  for (unsigned long i : {a, b})
+    if (i > parts)
+      throw CliError(file, "--join " + spec + ": there is no part " + std::to_string(i) +
+                               " (the models have " + std::to_string(parts) + " surfaces)");
+  j.a = a - 1;
+  j.b = b - 1;
+  j.side_a = side_of(f[1], file);
+  j.side_b = side_of(f[3], file);
+  return j;
+}
+
+}  // namespace
+
+int run_merge(const MergeCliOptions& o) {
+  if (o.joins.empty()) return run_merge_pair(o);
+  // Every surface of every model is a part, in order.
+  std::vector<Model> models;
+  std::vector<std::pair<std::string, std::string>> names;  // model file, surface name
+  std::vector<TSpline> parts;
+  for (const std::string& file : o.inputs) {
+    models.push_back(load_model(file));
+    if (models.back().units != models.front().units)
+      throw CliError(file, "its units (" + models.back().units + ") differ from " +
+                               o.inputs.front() + "'s (" + models.front().units +
+                               "); convert one first so the seams can match");
+    for (const NamedSurface& s : models.back().surfaces) {
+      names.push_back({file, s.name});
+      parts.push_back(s.surface);
+    }
+  }
+  std::vector<SideJoin> joins;
+  for (const std::string& spec : o.joins)
+    joins.push_back(parse_join(spec, parts.size(), o.inputs.front()));
+  JoinOptions opt;
+  opt.gap_tolerance = o.gap_tolerance;
+  Editor ed(parts.front());
+  const std::vector<TSpline> others(parts.begin() + 1, parts.end());
+  // The check builds the whole result, so refuse on the edit's own reason.
+  JoinReport r;
+  try {
+    r = ed.join(others, joins, opt);
+  } catch (const InvalidInput& e) {
+    throw CliError(o.inputs.front(), e.what());
+  }
+  std::map<int, int> valences;
+  for (VertexId v : r.star_points) ++valences[ed.surface().mesh().valence(v)];
+  std::cout.precision(3);
+  std::cout << "joined " << parts.size() << " surfaces (";
+  for (std::size_t i = 0; i < names.size(); ++i)
+    std::cout << (i ? ", " : "") << i + 1 << " '" << names[i].second << "'";
+  std::cout << ") along " << joins.size() << " seams, C2; star points:";
+  if (valences.empty()) std::cout << " none";
+  const char* sep = " ";
+  for (const auto& [n, count] : valences) {
+    std::cout << sep << count << " of valence " << n;
+    sep = ", ";
+  }
+  std::cout << "\n"
+            << r.refined << " control points added by exact refinement (spacing " << r.spacing
+            << " round each star point, seam strips opened to " << r.opened << "), seam gap "
+            << r.max_seam_gap << "\n";
+  const std::size_t nurbs = exported_control_points(to_nurbs(ed.surface(), ed.bezier()));
+  std::cout << "control points " << r.points_in << " -> " << r.points_after
+            << " (as NURBS: " << nurbs << ")\n";
+  Model out = models.front();
   out.surfaces.clear();
   out.surfaces.push_back({o.name, ed.surface()});
   write_model(out, o.output);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -152,14 +153,18 @@ Command register_demo(CLI::App& app) {
   c->add_option("-o,--output", o->dir, "output directory, created if missing")
       ->type_name("DIR")
       ->capture_default_str();
-  c->add_option("--variant", o->variant, "motor-yacht or catamaran")
-      ->check(CLI::IsMember({"motor-yacht", "catamaran"}))
+  c->add_option("--variant", o->variant, "motor-yacht, catamaran or watercraft")
+      ->check(CLI::IsMember({"motor-yacht", "catamaran", "watercraft"}))
       ->capture_default_str();
   c->footer(
       "motor-yacht: a 12 m half hull (a T-spline with T-junctions at the bow, a refined bow row\n"
       "and a disappearing chine) and its cambered deck, as DIR/demo_hull.*.\n"
       "catamaran: a 90 m catamaran, both demihulls and the wet deck as ONE T-spline with 16 star\n"
       "points (the demihulls extruded from the wet deck), as DIR/catamaran.*.\n"
+      "watercraft: a 3.2 m personal watercraft, ONE closed T-spline with 16 star points (six "
+      "NURBS\n"
+      "patches joined at the corners of their box, a seat extruded from the deck), as "
+      "DIR/watercraft.*.\n"
       "Each is validated and written with its IGES, STEP and GLB exports and the hull report\n"
       "(DIR/index.html); the summary and the control-point economy are printed.");
   return {c, [o] { return run_demo(*o); }};
@@ -408,29 +413,60 @@ Command register_crease(CLI::App& app) {
 
 Command register_merge(CLI::App& app) {
   auto o = std::make_shared<MergeCliOptions>();
-  auto* c = app.add_subcommand("merge", "Join two surfaces along a boundary into one T-spline");
-  c->add_option("A", o->a, "first model (*.tspline.json)")->required()->type_name("FILE");
-  c->add_option("B", o->b, "second model")->required()->type_name("FILE");
+  auto* c = app.add_subcommand(
+      "merge", "Join surfaces along boundaries into one T-spline (star points at corners)");
+  c->add_option("MODELS", o->inputs,
+                "models (*.tspline.json): two to merge, or with --join any number")
+      ->required()
+      ->type_name("FILE...");
   c->add_option("-o,--output", o->output, "model to write")->required()->type_name("FILE");
-  c->add_option("--surface-a", o->surface_a, "surface of A (default: the only one)")
-      ->type_name("NAME");
-  c->add_option("--surface-b", o->surface_b, "surface of B (default: the only one)")
-      ->type_name("NAME");
-  c->add_option("--side-a", o->side_a, "seam side of A")
-      ->check(CLI::IsMember({"s_min", "s_max", "t_min", "t_max"}))
-      ->capture_default_str();
-  c->add_option("--side-b", o->side_b, "seam side of B")
-      ->check(CLI::IsMember({"s_min", "s_max", "t_min", "t_max"}))
-      ->capture_default_str();
-  c->add_flag("--c2", o->c2, "a smooth (C2) join; changes the shape near the seam");
-  c->add_flag("--reverse", o->reverse, "B's seam runs the other way");
+  auto* join = c->add_option("--join", o->joins,
+                             "join part I's side to part J's (repeat; parts are every surface of "
+                             "the models in order, from 1)")
+                   ->type_name("I:SIDE:J:SIDE")
+                   ->check(CLI::Validator(
+                       [](std::string& v) -> std::string {
+                         static const std::regex re(
+                             "[1-9][0-9]*:(s_min|s_max|t_min|t_max):[1-9][0-9]*:"
+                             "(s_min|s_max|t_min|t_max)");
+                         return std::regex_match(v, re)
+                                    ? std::string()
+                                    : "'" + v +
+                                          "' is not I:SIDE:J:SIDE (e.g. 1:s_max:2:t_min; sides "
+                                          "s_min, s_max, t_min, t_max)";
+                       },
+                       "I:SIDE:J:SIDE"));
+  auto* sa = c->add_option("--surface-a", o->surface_a, "surface of A (default: the only one)")
+                 ->type_name("NAME");
+  auto* sb = c->add_option("--surface-b", o->surface_b, "surface of B (default: the only one)")
+                 ->type_name("NAME");
+  auto* side_a = c->add_option("--side-a", o->side_a, "seam side of A")
+                     ->check(CLI::IsMember({"s_min", "s_max", "t_min", "t_max"}))
+                     ->capture_default_str();
+  auto* side_b = c->add_option("--side-b", o->side_b, "seam side of B")
+                     ->check(CLI::IsMember({"s_min", "s_max", "t_min", "t_max"}))
+                     ->capture_default_str();
+  auto* c2 = c->add_flag("--c2", o->c2, "a smooth (C2) join; changes the shape near the seam");
+  auto* rev = c->add_flag("--reverse", o->reverse, "B's seam runs the other way");
+  for (CLI::Option* x : {sa, sb, side_a, side_b, c2, rev}) join->excludes(x);
   c->add_option("--gap-tolerance", o->gap_tolerance, "largest seam gap, relative to model size")
       ->capture_default_str();
   c->add_option("--name", o->name, "name of the merged surface")->capture_default_str();
+  c->parse_complete_callback([o] {
+    if (o->joins.empty() && o->inputs.size() != 2)
+      throw CLI::ValidationError("MODELS", "merge takes two models without --join, got " +
+                                               std::to_string(o->inputs.size()) +
+                                               "; to join more, name the sides with --join");
+  });
   c->footer(
-      "C0: one shared seam row, the seam knots matched by exact refinement on each side; both "
-      "shapes\n"
-      "are kept exactly and the seam is watertight. Sides must be clamped, full and straight.");
+      "Two models: C0 keeps both shapes exactly with one shared seam row (the seam knots "
+      "matched by\n"
+      "exact refinement on each side); --c2 joins smoothly. Sides must be clamped, full and "
+      "straight.\n"
+      "--join: every surface of the models is a part (numbered from 1 in order); the joins are "
+      "C2, and\n"
+      "a corner with 3, 5 or more parts round it becomes a star point (G1 there), refined round "
+      "first.");
   return {c, [o] { return run_merge(*o); }};
 }
 

@@ -203,6 +203,19 @@ TEST_F(Cli, DemoCatamaranIsOneSurfaceWithItsExportsAndReport) {
   EXPECT_EQ(m.surfaces[0].surface.points(), make_catamaran_model().surfaces[0].surface.points());
 }
 
+TEST_F(Cli, DemoWatercraftIsOneClosedSurfaceWithItsExportsAndReport) {
+  const std::string out_dir = path("pwc");
+  const Result r = run("demo --variant watercraft -o " + quote(out_dir));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"watercraft.tspline.json", "watercraft.igs", "watercraft.step",
+                        "watercraft.glb", "index.html", "lines.svg", "gz.svg"})
+    EXPECT_TRUE(fs::exists(fs::path(out_dir) / f)) << f;
+  EXPECT_NE(r.out.find("star points                   16"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 sewn shell(s), 0 free edges"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("six NURBS patches (box faces)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("8 star points of valence 3"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, DemoDefaultDirectoryIsLoftsmanDemo) {
   const Result r = run("demo", "", dir_.string());
   ASSERT_EQ(r.code, 0) << r.err;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <regex>
 
 #include "loftsman/eval/evaluator.h"
 #include "loftsman/extract/nurbs.h"
@@ -204,6 +206,48 @@ TEST_F(Cli, MergeTwoSheetsAlongASeam) {
   expect_one_line_error(bad, a);
   EXPECT_FALSE(fs::exists(path("x.json")));
   expect_usage_error(run("merge " + quote(a) + " -o " + quote(out)));
+}
+
+// Three faces of a cube round its corner, as the three surfaces of one model, joined with --join:
+// one surface with a valence-3 star point; a part that is not there is a one-line error, a
+// malformed join or --join with the two-surface options a usage error.
+TEST_F(Cli, MergeJoinsThreeSurfacesRoundACornerIntoOneWithAStarPoint) {
+  auto square = [](const std::function<Point3(double, double)>& f) {
+    TensorGrid g;
+    g.nu = g.nv = 4;
+    g.u_knots = g.v_knots = {0, 0, 0, 0, 1, 1, 1, 1};
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) g.points.push_back(f(i / 3.0, j / 3.0));
+    return tspline_from_tensor_grid(g);
+  };
+  Model m;
+  m.name = "cube corner";
+  m.surfaces.push_back({"y0", square([](double s, double t) { return Point3{1 - s, 0, t}; })});
+  m.surfaces.push_back({"x0", square([](double s, double t) { return Point3{0, s, t}; })});
+  m.surfaces.push_back({"z0", square([](double s, double t) { return Point3{t, s, 0}; })});
+  const std::string in = path("corner.tspline.json"), out = path("joined.tspline.json");
+  write_model(m, in);
+  const std::string joins = " --join 1:s_max:2:s_min --join 1:t_min:3:s_min --join 2:t_min:3:t_min";
+  const Result r = run("merge " + quote(in) + joins + " -o " + quote(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("joined 3 surfaces (1 'y0', 2 'x0', 3 'z0') along 3 seams, C2; star "
+                       "points: 1 of valence 3"),
+            std::string::npos)
+      << r.out;
+  const TSpline joined = hull_of(read_model(out));
+  EXPECT_TRUE(is_valid(validate(joined)));
+  EXPECT_TRUE(joined.mesh().has_star_points());
+  const Result info = run("info " + quote(out));
+  EXPECT_TRUE(std::regex_search(info.out, std::regex("star points +1\\n"))) << info.out;
+
+  expect_one_line_error(run("merge " + quote(in) + " --join 1:s_max:4:s_min -o " + quote(out)), in);
+  const Result gap = run("merge " + quote(in) + " --join 1:s_min:2:s_min --join 1:t_min:3:s_min " +
+                         "--join 2:t_min:3:t_min -o " + quote(path("x.json")));
+  expect_one_line_error(gap, in);
+  EXPECT_NE(gap.err.find("do not meet"), std::string::npos) << gap.err;
+  EXPECT_FALSE(fs::exists(path("x.json")));
+  expect_usage_error(run("merge " + quote(in) + " --join 1:s_max:2 -o " + quote(out)));
+  expect_usage_error(run("merge " + quote(in) + joins + " --c2 -o " + quote(out)));
 }
 
 TEST_F(Cli, ControlPointEconomyOnTheS60Nurbs) {

@@ -22,6 +22,7 @@
 #include "loftsman/extract/bezier_mesh.h"
 #include "loftsman/knots/validate.h"
 #include "loftsman/ops/editor.h"
+#include "support/g1_check.h"
 #include "support/meshes.h"
 #include "support/neighbours.h"
 #include "support/star_surface.h"
@@ -113,55 +114,11 @@ class ExtrudeSurface : public ::testing::TestWithParam<Case> {
   }
 };
 
-// Normals agree across every element side at 50 points of each shared piece to 1e-10 rad (the
-// D-patch is G1 at the star points, the rest C2 or C1), the sides meet, the tessellation is
-// watertight, and at every star point the normals of all the faces round it are one.
-void expect_g1_and_watertight(const TSpline& out, const std::vector<VertexId>& star_points) {
-  const BezierMesh bm(out);
-  const SurfaceEvaluator ev(bm);
-  const FaceFrames& frames = out.face_frames();
-  double worst = 0;
-  std::size_t pieces = 0;
-  for (std::size_t e = 0; e < bm.n_elements(); ++e) {
-    for (int k = 0; k < 4; ++k)
-      for (const SideNeighbour& n : bm.neighbours(e, k)) {
-        ++pieces;
-        for (int q = 0; q < 50; ++q) {
-          const double x = n.from + (q + 0.5) / 50 * (n.to - n.from);
-          const auto a = side_point(k, x), b = side_point(n.side, n.theirs(x));
-          const auto ue = static_cast<std::uint32_t>(e);
-          const Vec3 na = ev.point_normal(SurfaceLocation(ue, a[0], a[1])).n.as_vec(),
-                     nb = ev.point_normal(SurfaceLocation(n.element, b[0], b[1])).n.as_vec();
-          const double ang = std::atan2(norm(cross(na, nb)), dot(na, nb));
-          worst = std::max(worst, ang);
-        }
-      }
-  }
-  ::testing::Test::RecordProperty("worst_normal_angle", format_g(worst, 3));
-  EXPECT_GT(pieces, 2 * bm.n_elements());
-  EXPECT_LT(worst, 1e-10);
-  double size = 0;
-  for (const Point3& p : out.points()) size = std::max(size, norm(p.as_vec()));
-  EXPECT_GT(testing::expect_neighbours_mutual_and_meeting(bm, size), 0u);
-  const TriangleMesh t = tessellate(bm, {.segments_per_span = 2});
-  EXPECT_GT(testing::expect_watertight(bm, t), 0u);
-
-  for (VertexId v : star_points) {
-    std::vector<Vec3> normals;
-    out.mesh().for_each_outgoing(v, [&](HalfedgeId h) {
-      const auto l = bm.locate_in_face(out.mesh().face(h), frames.at(h));
-      ASSERT_TRUE(l.has_value());
-      normals.push_back(ev.point_normal(*l).n.as_vec());
-    });
-    for (const Vec3& n : normals) EXPECT_LT(norm(n - normals.front()), 1e-10) << v.idx();
-  }
-}
-
 TEST_P(ExtrudeSurface, IsG1EverywhereAndWatertight) {
   const TSpline ts = sheet();
   ExtrudeReport rep;
   const TSpline out = extruded(ts, &rep);
-  expect_g1_and_watertight(out, rep.star_points);
+  testing::expect_g1_and_watertight(out, rep.star_points);
 }
 
 // Faces three knot units or more from the selection keep the surface they had, to rounding: the
@@ -322,7 +279,7 @@ TEST(Extrude, TheWholeTopOfAnExtrusionExtrudesAgain) {
     if (once.mesh().valence(v) == 3) {
       EXPECT_EQ(twice.mesh().valence(v), 4) << v.idx();
     }
-  expect_g1_and_watertight(twice, second.star_points);
+  testing::expect_g1_and_watertight(twice, second.star_points);
   // The faces of the first extrusion far from the second's selection keep their surface.
   const BezierMesh b1(once), b2(twice);
   const SurfaceEvaluator e1(b1), e2(b2);
@@ -392,7 +349,7 @@ TEST(Extrude, ASecondExtrusionAwayFromTheFirstRefinesWithoutAChart) {
   EXPECT_TRUE(is_valid(validate(twice))) << testing::describe(validate(twice));
   EXPECT_GT(second.refined, 0u);
   EXPECT_EQ(valences(twice, second.star_points), (std::map<int, int>{{3, 8}, {5, 8}}));
-  expect_g1_and_watertight(twice, second.star_points);
+  testing::expect_g1_and_watertight(twice, second.star_points);
   // Far from both selections the sheet is as it was (faces whose corners are the sheet's own).
   const BezierMesh bm(twice);
   const SurfaceEvaluator ev(bm);

@@ -423,7 +423,7 @@ TEST(MergeRefuses, PatchesAroundACornerWouldMakeAStarPoint) {
     const std::string why = check_merge(ab, DomainSide::kTMin, c, sc);
     EXPECT_NE(why.find("would make a star point at ("), std::string::npos) << why;
     EXPECT_NE(why.find("(valence 3)"), std::string::npos) << why;
-    EXPECT_NE(why.find("star-point work"), std::string::npos) << why;
+    EXPECT_NE(why.find("merge --join"), std::string::npos) << why;
     EXPECT_THROW(merge(ab, DomainSide::kTMin, c, sc), InvalidInput);
   }
 }

@@ -98,6 +98,30 @@ MergeReport Editor::merge(DomainSide mine, const TSpline& other, DomainSide thei
   return rep;
 }
 
+namespace {
+
+std::vector<TSpline> with_first(const TSpline& first, const std::vector<TSpline>& others) {
+  std::vector<TSpline> parts{first};
+  parts.insert(parts.end(), others.begin(), others.end());
+  return parts;
+}
+
+}  // namespace
+
+std::string Editor::check_join(const std::vector<TSpline>& others,
+                               const std::vector<SideJoin>& joins,
+                               const JoinOptions& options) const {
+  return loftsman::check_join(with_first(surface_, others), joins, options);
+}
+
+JoinReport Editor::join(const std::vector<TSpline>& others, const std::vector<SideJoin>& joins,
+                        const JoinOptions& options) {
+  JoinReport rep;
+  TSpline next = loftsman::join(with_first(surface_, others), joins, options, &rep);
+  topology(std::move(next), "join " + std::to_string(others.size() + 1) + " surfaces", false);
+  return rep;
+}
+
 std::string Editor::check_extrude(const ExtrudeOptions& options) const {
   return loftsman::check_extrude(surface_, options);
 }

@@ -14,6 +14,7 @@
 #include "loftsman/ops/crease.h"
 #include "loftsman/ops/delete.h"
 #include "loftsman/ops/extrude.h"
+#include "loftsman/ops/join.h"
 #include "loftsman/ops/merge.h"
 #include "loftsman/ops/refine.h"
 
@@ -49,6 +50,14 @@ class Editor {
                           const MergeOptions& options = {}) const;
   MergeReport merge(DomainSide mine, const TSpline& other, DomainSide theirs,
                     const MergeOptions& options = {});
+
+  /// Joins this surface (part 0 of `joins`) and `others` (parts 1, 2, ...) along full sides into
+  /// one, with star points where three, five or more meet at a corner (ops/join.h). Vertex ids
+  /// are renumbered.
+  std::string check_join(const std::vector<TSpline>& others, const std::vector<SideJoin>& joins,
+                         const JoinOptions& options = {}) const;
+  JoinReport join(const std::vector<TSpline>& others, const std::vector<SideJoin>& joins,
+                  const JoinOptions& options = {});
 
   std::string check_extrude(const ExtrudeOptions& options) const;
   ExtrudeReport extrude(const ExtrudeOptions& options);

@@ -16,55 +16,20 @@
 #include "loftsman/extract/nurbs.h"
 #include "loftsman/knots/validate.h"
 #include "loftsman/ops/refine.h"
+#include "loftsman/ops/seam_side.h"
 
 namespace loftsman {
 namespace {
 
+using seam::axis_name;
+using seam::coord;
+using seam::find_side;
+using seam::num;
+using seam::Side;
+using seam::where;
+
 /// Weights of the seam rows must agree to this, relative, after b's are scaled by the ratio.
 constexpr double kWeightRelative = 1e-9;
-/// The faces must cover the bounding rectangle to this, relative to its area.
-constexpr double kAreaRelative = 1e-9;
-
-/// The axes of a side: `across` is the axis of the seam's constant coordinate (0 = s, 1 = t),
-/// `along` the other; `outward` is +1 if the seam lies at the maximum of `across`.
-struct Frame {
-  int across = 0, along = 1, outward = 1;
-};
-
-Frame frame_of(DomainSide side) {
-  switch (side) {
-    case DomainSide::kSMin:
-      return {0, 1, -1};
-    case DomainSide::kSMax:
-      return {0, 1, 1};
-    case DomainSide::kTMin:
-      return {1, 0, -1};
-    case DomainSide::kTMax:
-      return {1, 0, 1};
-  }
-  return {};
-}
-
-double coord(Param p, int axis) {
-  return axis == 0 ? p.s : p.t;
-}
-
-const char* axis_name(int axis) {
-  return axis == 0 ? "s" : "t";
-}
-
-std::string num(double x) {
-  return format_g(x, 10);
-}
-
-std::string where(const Point3& p) {
-  // + 0.0 prints -0 as 0.
-  std::ostringstream os;
-  os.precision(10);
-  os << "(" << p.x + 0.0 << ", " << p.y + 0.0 << ", " << p.z + 0.0 << ")";
-  return os.str();
-}
-
 std::uint64_t key(VertexId a, VertexId b) {
   const std::uint64_t lo = std::min(a.idx(), b.idx()), hi = std::max(a.idx(), b.idx());
   return (lo << 32) | hi;
@@ -72,115 +37,6 @@ std::uint64_t key(VertexId a, VertexId b) {
 
 double weight_of(const TSpline& ts, VertexId v) {
   return ts.weights().empty() ? 1.0 : ts.weight(v);
-}
-
-/// One surface prepared for merging along one of its sides.
-struct Side {
-  Frame f;
-  double x = 0;                   ///< across coordinate of the seam
-  double lo = 0, hi = 0;          ///< along range of the seam
-  double tol = 0;                 ///< knot tolerance of the surface
-  std::vector<VertexId> row;      ///< the seam row, in increasing along coordinate
-  std::vector<HalfedgeId> edges;  ///< the boundary halfedges on the seam
-};
-
-/// Checks that `side` of `ts` can be a seam (the preconditions of step 1) and finds it.
-std::string find_side(const TSpline& ts, DomainSide side, const std::string& name, Side& out) {
-  const TMesh& m = ts.mesh();
-  const std::string what = "surface " + name;
-  const std::string side_name = what + "'s side " + to_string(side);
-  if (m.n_faces() == 0) return what + " has no faces";
-  for (std::size_t i = 0; i < m.n_vertices(); ++i)
-    if (m.is_star(VertexId(i)))
-      return what + " has a star point at vertex " + std::to_string(i) + " " +
-             where(ts.point(VertexId(i))) + " (valence " + std::to_string(m.valence(VertexId(i))) +
-             "); merge joins surfaces without star points (star points come with the star-point "
-             "work)";
-  for (const Violation& v : validate(ts))
-    if (v.severity == Severity::kError) return what + " is invalid: " + v.message;
-  const ParameterizationResult& pr = ts.parameterization_result();
-  if (!pr.ok)
-    return what + " has no global parameterization" +
-           (pr.problems.empty() ? std::string() : ": " + pr.problems.front().message);
-  const Parameterization& p = pr.param;
-  const ParamBox b = p.bounds;
-  if (!(b.width() > 0 && b.height() > 0))
-    return what + " has an empty domain [" + num(b.s0) + ", " + num(b.s1) + "] x [" + num(b.t0) +
-           ", " + num(b.t1) + "]";
-  double area = 0;
-  for (const ParamBox& fb : p.face_box) area += fb.width() * fb.height();
-  const double full = b.width() * b.height();
-  if (std::abs(area - full) > kAreaRelative * full)
-    return what + "'s domain is not a rectangle: its faces cover " + num(area) +
-           " of the rectangle [" + num(b.s0) + ", " + num(b.s1) + "] x [" + num(b.t0) + ", " +
-           num(b.t1) + "] (area " + num(full) +
-           "); merge joins full straight sides of rectangular domains";
-  Side s;
-  s.f = frame_of(side);
-  s.tol = tol::kKnotRelative * std::max({b.width(), b.height(), 1.0});
-  const bool at_max = s.f.outward > 0;
-  s.x = s.f.across == 0 ? (at_max ? b.s1 : b.s0) : (at_max ? b.t1 : b.t0);
-  s.lo = s.f.along == 0 ? b.s0 : b.t0;
-  s.hi = s.f.along == 0 ? b.s1 : b.t1;
-  auto on_seam = [&](VertexId v) { return std::abs(coord(p.param(v), s.f.across) - s.x) <= s.tol; };
-  for (std::size_t i = 0; i < m.n_halfedges(); ++i) {
-    const HalfedgeId h(i);
-    if (!m.is_boundary(h) || (is_s_dir(p.dir(h)) ? 0 : 1) != s.f.along) continue;
-    if (on_seam(m.from_vertex(h)) && on_seam(m.to_vertex(h))) s.edges.push_back(h);
-  }
-  const std::string line = std::string(axis_name(s.f.across)) + " = " + num(s.x);
-  if (s.edges.empty()) return side_name + " (" + line + ") has no boundary edges";
-  // Chain the seam halfedges along the boundary.
-  std::unordered_map<std::uint32_t, HalfedgeId> by_from;
-  std::unordered_set<std::uint32_t> ends;
-  for (HalfedgeId h : s.edges) {
-    by_from[m.from_vertex(h).idx()] = h;
-    ends.insert(m.to_vertex(h).idx());
-  }
-  HalfedgeId start;
-  for (HalfedgeId h : s.edges)
-    if (!ends.count(m.from_vertex(h).idx())) start = h;
-  if (!start.is_valid()) return side_name + " (" + line + ") is a closed loop, not a side";
-  s.row.push_back(m.from_vertex(start));
-  std::size_t n = 0;
-  for (HalfedgeId h = start;;) {
-    s.row.push_back(m.to_vertex(h));
-    ++n;
-    auto it = by_from.find(m.to_vertex(h).idx());
-    if (it == by_from.end() || n > s.edges.size()) break;
-    h = it->second;
-  }
-  if (n != s.edges.size())
-    return side_name + " (" + line +
-           ") is not one straight boundary: its boundary edges form several pieces";
-  if (coord(p.param(s.row.front()), s.f.along) > coord(p.param(s.row.back()), s.f.along))
-    std::reverse(s.row.begin(), s.row.end());
-  const double r0 = coord(p.param(s.row.front()), s.f.along),
-               r1 = coord(p.param(s.row.back()), s.f.along);
-  if (std::abs(r0 - s.lo) > s.tol || std::abs(r1 - s.hi) > s.tol)
-    return side_name + " (" + line + ") is not a full side: its boundary runs over [" + num(r0) +
-           ", " + num(r1) + "] of [" + num(s.lo) + ", " + num(s.hi) + "]";
-  for (HalfedgeId h : s.edges) {
-    const EdgeId e = TMesh::edge(h);
-    const std::array<double, 2> ph = ts.knots().phantom(e);
-    const std::string edge =
-        std::to_string(m.from_vertex(h).idx()) + "-" + std::to_string(m.to_vertex(h).idx());
-    if (ph[0] != 0 || ph[1] != 0)
-      return side_name + " is not clamped: its boundary edge " + edge + " has phantom intervals (" +
-             num(ph[0]) + ", " + num(ph[1]) +
-             "), they must be 0 so that the seam row is the boundary curve; clamp the side first "
-             "(a NURBS with 4-fold end knots, or a zero-distance handle row)";
-    const ParamBox fb = p.face_box[m.face(TMesh::opposite(h)).idx()];
-    const double width = s.f.across == 0 ? fb.width() : fb.height();
-    if (width > s.tol)
-      return side_name + " is not clamped: the first knot interval in from it is " + num(width) +
-             " (beside edge " + edge +
-             "); it must be 0, a handle row at zero distance, so that the seam row is the boundary "
-             "curve; clamp the side first (a NURBS with 4-fold end knots, or a zero-distance "
-             "handle row)";
-  }
-  out = std::move(s);
-  return {};
 }
 
 struct Outcome {
@@ -291,8 +147,10 @@ Outcome attempt(const TSpline& a0, DomainSide sa, const TSpline& b0, DomainSide 
             const int valence = x.mesh().quarter_turns(c) + y.mesh().quarter_turns(v);
             return "joining these patches would make a star point at " + where(pv) + " (valence " +
                    std::to_string(valence) +
-                   "): a corner of one seam lies inside the other; star points come with the "
-                   "star-point work - merge along a full side instead";
+                   "): a corner of one seam lies inside the other, so the join would wrap one "
+                   "boundary "
+                   "round a corner; seams are full sides: to make star points where three or "
+                   "more surfaces meet, join them with ops/join.h (loftsman merge --join)";
           }
         }
         return {};
@@ -525,8 +383,8 @@ Outcome attempt(const TSpline& a0, DomainSide sa, const TSpline& b0, DomainSide 
       return refuse("joining these patches would make a star point at " +
                     where(result.point(VertexId(i))) + " (valence " +
                     std::to_string(result.mesh().valence(VertexId(i))) +
-                    "); star points come with the star-point work - merge along a full side "
-                    "instead");
+                    "); to make star points where three or more surfaces meet, join them with "
+                    "ops/join.h (loftsman merge --join)");
   for (const Violation& v : validate(result))
     if (v.severity == Severity::kError)
       return refuse("internal: the merged surface is invalid: " + v.message);

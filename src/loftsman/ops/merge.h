@@ -41,12 +41,11 @@
 /// refused: to close a gap on purpose, pass a larger `gap_tolerance` (the shapes then change near
 /// the seam by up to half the gap).
 ///
-/// **Star points.** Joining patches around a corner of valence other than 4 would make a star
-/// point (algorithms.md 9, section 7); that comes with the star-point work, so it is refused: when
-/// a corner of one seam falls on an interior point of the other (the join would wrap one boundary
-/// around a corner), and, as a guard, when the assembled mesh has a vertex with TMesh::is_star.
-/// A merge of two full straight sides of rectangles always gives a rectangle, so only the first
-/// can happen through this interface.
+/// **Star points.** Two surfaces joined along one full side each make no star point; joining
+/// three or more round a corner does, and is ops/join.h's work (`loftsman merge --join`). merge
+/// refuses a pair whose seams meet only in part, a corner of one seam falling on an interior
+/// point of the other (the join would wrap one boundary round a corner), and, as a guard, an
+/// assembled mesh with a vertex with TMesh::is_star.
 ///
 /// Every operation is a check-then-do pair: check_merge says why a merge is refused (empty: it is
 /// possible) and merge throws InvalidInput with that reason.
