@@ -44,7 +44,7 @@ TEST(DemoWatercraft, FloatsUprightAndSymmetric) {
   const double box = h.lwl * h.bwl * 0.2;
   EXPECT_LT(h.volume, box);
   EXPECT_GT(h.volume, 0.25 * box);
-  EXPECT_NEAR(h.tcb, 0.0, 1e-5 * h.bwl);
+  EXPECT_NEAR(h.tcb, 0.0, 1e-12 * h.bwl);  // the sides mirror each other
 }
 
 }  // namespace

@@ -57,7 +57,11 @@ Point3 hull(double u, double v, double w) {
 }
 
 // A face of the box: the box axis it is fixed on and where (0 or 1), and the axes its s and t
-// run along, chosen so that ds x dt points out of the box.
+// run along, chosen so that ds x dt points out of the box, except the port side's: it is laid
+// out as the starboard side is, so that the refinements the join makes in the two are the same
+// and the hull stays symmetric (join reflects its faces). Laid out as a mirror image instead, the
+// two sides' refinements differ where the rules force extra points, and so does the C2 join
+// beside them: the centre of buoyancy then lies 1e-6 of the beam off the centreline.
 struct BoxFace {
   const char* name;
   int fixed;
@@ -66,7 +70,7 @@ struct BoxFace {
 };
 constexpr std::array<BoxFace, 6> kFaces{{{"bottom", 2, 0, 1, 0},
                                          {"deck", 2, 1, 0, 1},
-                                         {"port side", 1, 1, 2, 0},
+                                         {"port side", 1, 1, 0, 2},
                                          {"starboard side", 1, 0, 0, 2},
                                          {"transom", 0, 0, 2, 1},
                                          {"bow", 0, 1, 1, 2}}};
