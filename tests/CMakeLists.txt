@@ -31,7 +31,7 @@ loftsman_layer_tests(eval LIBS loftsman_eval)
 loftsman_layer_tests(ops LIBS loftsman_ops loftsman_eval)
 loftsman_layer_tests(hull LIBS loftsman_hull loftsman_eval)
 loftsman_layer_tests(io LIBS loftsman_io loftsman_examples)
-loftsman_layer_tests(io_occt LIBS loftsman_io_occt loftsman_eval loftsman_hull)
+loftsman_layer_tests(io_occt LIBS loftsman_io_occt loftsman_eval loftsman_hull loftsman_examples)
 if(TARGET test_io_occt)
   target_include_directories(test_io_occt SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
   # Boolean operations and primitives: the reference hydrostatics of an exported solid.

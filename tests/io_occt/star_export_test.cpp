@@ -21,6 +21,7 @@
 
 #include "io_occt/occt_read_back.h"
 #include "loftsman/eval/surface_evaluator.h"
+#include "loftsman/examples/watercraft.h"
 #include "loftsman/extract/bezier_mesh.h"
 #include "loftsman/extract/nurbs.h"
 #include "loftsman/io_occt/cad_export.h"
@@ -32,34 +33,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class StarExport : public ::testing::TestWithParam<std::tuple<int, const char*>> {};
-
-TEST_P(StarExport, OneValidSewnShellEqualToTheSurface) {
-  const auto [n, ext] = GetParam();
-  const testing::StarNet net = testing::make_star_net(n, true);
+// Exports ts, reads it back, and checks the shell and the faces against our evaluation at 10^4
+// random surface locations (within 1e-9 of the model size); returns the export's report.
+CadExportReport expect_exact_export(const TSpline& ts, const std::string& name, const char* ext,
+                                    std::size_t outline) {
   Model m;
-  m.name = "star";
+  m.name = name;
   m.units = "m";
-  m.surfaces.push_back({"star", net.ts});
-  const testing::ScratchDir dir("star_" + std::to_string(n) + std::string(ext).substr(1));
-  const fs::path file = dir / (std::string("star") + ext);
+  m.surfaces.push_back({name, ts});
+  const testing::ScratchDir dir(name + std::string(ext).substr(1));
+  const fs::path file = dir / (name + ext);
   const CadExportReport rep = export_cad(m, file);
-  const BezierMesh bm(net.ts);
-  const std::vector<NurbsPatch> patches = to_nurbs(net.ts, bm);
-  // One patch per sector (star points are patch corners), each with two sides on the outline.
-  ASSERT_EQ(patches.size(), static_cast<std::size_t>(n));
-  const std::size_t outline = 2 * patches.size();
+  const BezierMesh bm(ts);
+  const std::vector<NurbsPatch> patches = to_nurbs(ts, bm);
   EXPECT_EQ(rep.shells, 1u);
   EXPECT_EQ(rep.faces, patches.size());
   EXPECT_EQ(rep.free_edges, outline);
-  // Away from the star point the surface is C2: its lines are written as simple knots.
-  EXPECT_GT(rep.knots_lowered, 0u);
-  std::size_t bezier_points = 0;
-  for (const NurbsPatch& p : patches) bezier_points += p.n_control_points();
-  EXPECT_LT(rep.control_points, bezier_points);
 
   const testing::ReadBack rb = testing::read_back(file, "M");
-  ASSERT_EQ(rb.faces.size(), patches.size());
+  EXPECT_EQ(rb.faces.size(), patches.size());
+  if (rb.faces.size() != patches.size()) return rep;
   EXPECT_EQ(rb.shells, 1);
   EXPECT_EQ(testing::free_edges(rb.shape), static_cast<int>(outline));
   EXPECT_TRUE(BRepCheck_Analyzer(rb.shape).IsValid());
@@ -93,9 +86,10 @@ TEST_P(StarExport, OneValidSewnShellEqualToTheSurface) {
       const double d = distance(ours, value(f, p));
       if (d < best) best = d, face_of[i] = f;
     }
-    ASSERT_LT(face_of[i], patches.size()) << "no read-back face for patch " << i;
+    EXPECT_LT(face_of[i], patches.size()) << "no read-back face for patch " << i;
+    if (face_of[i] >= patches.size()) return rep;
   }
-  const double size = testing::max_coordinate(net.ts);
+  const double size = testing::max_coordinate(ts);
   std::mt19937 rng(11);
   std::uniform_int_distribution<std::size_t> pick(0, bm.n_elements() - 1);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -107,8 +101,33 @@ TEST_P(StarExport, OneValidSewnShellEqualToTheSurface) {
   }
   char relative[32];
   std::snprintf(relative, sizeof relative, "%.3e", worst / size);
-  RecordProperty("max_distance_relative", relative);
+  ::testing::Test::RecordProperty("max_distance_relative", relative);
   EXPECT_LE(worst, 1e-9 * size) << "size " << size;
+  return rep;
+}
+
+class StarExport : public ::testing::TestWithParam<std::tuple<int, const char*>> {};
+
+TEST_P(StarExport, OneValidSewnShellEqualToTheSurface) {
+  const auto [n, ext] = GetParam();
+  const testing::StarNet net = testing::make_star_net(n, true);
+  const std::vector<NurbsPatch> patches = to_nurbs(net.ts, BezierMesh(net.ts));
+  // One patch per sector (star points are patch corners), each with two sides on the outline.
+  ASSERT_EQ(patches.size(), static_cast<std::size_t>(n));
+  const CadExportReport rep =
+      expect_exact_export(net.ts, "star_" + std::to_string(n), ext, 2 * patches.size());
+  // Away from the star point the surface is C2: its lines are written as simple knots.
+  EXPECT_GT(rep.knots_lowered, 0u);
+  std::size_t bezier_points = 0;
+  for (const NurbsPatch& p : patches) bezier_points += p.n_control_points();
+  EXPECT_LT(rep.control_points, bezier_points);
+}
+
+// The watercraft demo: six NURBS joined at the corners of their box and a seat extruded, 16 star
+// points, closed: one shell without free edges.
+TEST(StarExportWatercraft, OneClosedValidShellEqualToTheSurface) {
+  const TSpline ts = make_watercraft_steps().final_surface;
+  for (const char* ext : {".igs", ".step"}) expect_exact_export(ts, "watercraft", ext, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Valences, StarExport,

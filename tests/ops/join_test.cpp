@@ -16,6 +16,7 @@
 #include "loftsman/eval/surface_evaluator.h"
 #include "loftsman/extract/bezier_mesh.h"
 #include "loftsman/knots/validate.h"
+#include "loftsman/ops/editor.h"
 #include "support/g1_check.h"
 #include "support/surfaces.h"
 
@@ -203,6 +204,39 @@ TEST(JoinRefuses, WithAReason) {
       {{0, DomainSide::kSMin, 1, DomainSide::kTMin}, {1, DomainSide::kSMin, 2, DomainSide::kTMin}});
   EXPECT_NE(open.find("3 parts round it on the result's boundary"), std::string::npos) << open;
   EXPECT_THROW(join(parts, {{0, DomainSide::kSMin, 1, DomainSide::kTMin}}), InvalidInput);
+  // Two quads round a point, joined on both sides: a closed point with two faces.
+  const std::string two = check_join(fan(2), fan_joins(2));
+  EXPECT_NE(two.find("only 2 part(s) round it (a point of valence 2)"), std::string::npos) << two;
+}
+
+// Four quads round a point give an ordinary vertex: no star point, and the result has a chart.
+TEST(Join, FourPartsRoundACornerGiveARegularVertex) {
+  JoinReport rep;
+  const TSpline out = join(fan(4), fan_joins(4), {}, &rep);
+  EXPECT_TRUE(is_valid(validate(out))) << testing::describe(validate(out));
+  EXPECT_TRUE(rep.star_points.empty());
+  EXPECT_EQ(rep.spacing, 0);
+  EXPECT_GT(rep.opened, 0);
+  EXPECT_TRUE(out.parameterization_result().ok);
+}
+
+TEST(Join, IsOneUndoableEditThroughTheEditor) {
+  const std::vector<TSpline> parts = fan(3);
+  Editor ed(parts[0]);
+  const std::vector<TSpline> others(parts.begin() + 1, parts.end());
+  EXPECT_EQ(ed.check_join(others, fan_joins(3)), "");
+  const JoinReport rep = ed.join(others, fan_joins(3));
+  EXPECT_EQ(ed.undo_name(), "join 3 surfaces");
+  const TSpline direct = join(parts, fan_joins(3));
+  EXPECT_EQ(ed.surface().points(), direct.points());
+  EXPECT_EQ(rep.points_after, direct.n_control_points());
+  EXPECT_EQ(ed.bezier().n_elements(), BezierMesh(direct).n_elements());
+  ed.undo();
+  EXPECT_EQ(ed.surface().points(), parts[0].points());
+  EXPECT_FALSE(ed.surface().mesh().has_star_points());
+  ed.redo();
+  EXPECT_EQ(ed.surface().points(), direct.points());
+  EXPECT_TRUE(ed.surface().mesh().has_star_points());
 }
 
 }  // namespace

@@ -221,7 +221,7 @@ Outcome attempt(const std::vector<TSpline>& parts0, const std::vector<SideJoin>&
         for (int r = 0; r < 2; ++r) {
           const double g = r ? 1 - f : f;
           const double d = distance(pa, ev[J.b].point(seam_param(B, B.lo + g * (B.hi - B.lo))));
-          if (d > gap[r]) {
+          if (!(d <= gap[r])) {  // NaN counts as the worst
             gap[r] = d;
             at[r] = pa;
           }
@@ -229,7 +229,7 @@ Outcome attempt(const std::vector<TSpline>& parts0, const std::vector<SideJoin>&
       }
       const int r = gap[1] < gap[0] ? 1 : 0;
       reversed[j] = static_cast<char>(r);
-      if (gap[r] > gap_limit)
+      if (!(gap[r] <= gap_limit))
         return refuse(join_name(j) + ": the seam curves do not meet, either way round: they are " +
                       "up to " + num(gap[r]) + " apart, at " + where(at[r]) + " (" +
                       num(gap[r] / size) + " of the model size " + num(size) + ", tolerance " +
@@ -443,7 +443,7 @@ Outcome attempt(const std::vector<TSpline>& parts0, const std::vector<SideJoin>&
         }
         if (ratio[J.a] > 0 && ratio[J.b] > 0) {
           const double xa = ratio[J.a] * wa, xb = ratio[J.b] * wb;
-          if (std::abs(xa - xb) > kWeightRelative * std::max(std::abs(xa), std::abs(xb)))
+          if (!(std::abs(xa - xb) <= kWeightRelative * std::max(std::abs(xa), std::abs(xb))))
             return refuse(join_name(j) + ": the seam rows' weights are not proportional (" +
                           num(wa) + " against " + num(wb) + " at " + where(parts[J.a].point(va)) +
                           "), so the rational seam curves differ");
@@ -461,7 +461,7 @@ Outcome attempt(const std::vector<TSpline>& parts0, const std::vector<SideJoin>&
     for (const auto& [va, vb] : pairs[j]) {
       const double g = distance(parts[J.a].point(va), parts[J.b].point(vb));
       if (g > rep.max_seam_gap) rep.max_seam_gap = g;
-      if (g > gap_limit)
+      if (!(g <= gap_limit))
         return refuse(join_name(j) + ": the seam rows do not meet: matching control points are " +
                       num(g) + " apart at " + where(parts[J.a].point(va)) + " (" + num(g / size) +
                       " of the model size, tolerance " + num(opt.gap_tolerance) + ")");
