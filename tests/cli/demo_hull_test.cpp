@@ -7,12 +7,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "loftsman/core/errors.h"
 #include "loftsman/eval/evaluator.h"
+#include "loftsman/extract/nurbs.h"
 #include "loftsman/hull/hydrostatics.h"
 #include "loftsman/hull/stability.h"
 #include "loftsman/knots/validate.h"
+#include "loftsman/ops/refine.h"
+#include "support/meshes.h"
 
 using namespace loftsman;
 
@@ -261,3 +265,66 @@ TEST(DemoHull, HeelsWithItsOpenSheerUntilTheSheerImmerses) {
 }
 
 }  // namespace
+
+namespace loftsman {
+namespace {
+
+// A refined surface that validates must convert to NURBS exactly. Beside the disappearing chine a
+// refinement can leave a vertex whose ray sees four rows at one knot value (its function is
+// discontinuous there, the jumps cancelling in the surface): the conversion cuts the patch along
+// that line. Over random points inside faces of the hull, every refinement either is refused with
+// a reason or converts, each patch equal to the T-spline at random parameters to 1e-12.
+void expect_converts_exactly(const TSpline& ts, std::mt19937& rng) {
+  std::vector<NurbsPatch> patches;
+  ASSERT_NO_THROW(patches = to_nurbs(ts));
+  const DirectEvaluator direct(ts);
+  const double size = testing::max_coordinate(ts);
+  for (const NurbsPatch& np : patches) {
+    const TSpline nurbs = tspline_from_tensor_grid(
+        TensorGrid{np.nu, np.nv, np.points, np.weights, np.u_knots, np.v_knots});
+    const DirectEvaluator patch(nurbs);
+    std::uniform_real_distribution<double> us(np.domain.s0, np.domain.s1),
+        ut(np.domain.t0, np.domain.t1);
+    for (int k = 0; k < 40; ++k) {
+      const Param p{us(rng), ut(rng)};
+      EXPECT_LE(distance(direct.point(p), patch.point(p)), 1e-12 * size);
+    }
+  }
+}
+
+TEST(DemoHullRefined, TheCaseBesideTheChineConvertsExactly) {
+  const TSpline ts = make_demo_model().surface("hull").surface;
+  const TSpline fine = refine(ts, lines_for(ts, FacePoint{{0.4097, 0.2478}}));
+  EXPECT_TRUE(is_valid(validate(fine)));
+  std::mt19937 rng(3);
+  expect_converts_exactly(fine, rng);
+  // The conversion is cut along the line of four rows: one more patch than before.
+  EXPECT_GT(to_nurbs(fine).size(), to_nurbs(ts).size());
+}
+
+TEST(DemoHullRefined, EveryRandomFaceRefinementIsRefusedOrConvertsExactly) {
+  const TSpline ts = make_demo_model().surface("hull").surface;
+  const ParamBox dom = ts.parameterization().bounds;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> us(dom.s0, dom.s1), ut(dom.t0, dom.t1);
+  int refined = 0, refused = 0;
+  for (int c = 0; c < 100; ++c) {
+    const Param p{us(rng), ut(rng)};
+    SCOPED_TRACE("face point " + std::to_string(p.s) + " " + std::to_string(p.t));
+    TSpline fine;
+    try {
+      fine = refine(ts, lines_for(ts, FacePoint{p}));
+    } catch (const InvalidInput&) {
+      ++refused;  // a point on a knot line, or what the refinement cannot do (issue 19, item 3)
+      continue;
+    }
+    ++refined;
+    expect_converts_exactly(fine, rng);
+  }
+  ::testing::Test::RecordProperty("refined", refined);
+  ::testing::Test::RecordProperty("refused", refused);
+  EXPECT_GE(refined, 90);
+}
+
+}  // namespace
+}  // namespace loftsman

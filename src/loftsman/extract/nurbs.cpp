@@ -394,6 +394,30 @@ std::vector<NurbsPatch> to_nurbs(const TSpline& ts, const BezierMesh& bm) {
       }
   }
 
+  // A knot line of multiplicity 4 or more (a function there is discontinuous: rows at zero
+  // knot distance seen by one ray, beside a crease) cannot lie inside a cubic NURBS, whose
+  // interior knots are at most triple; it becomes a patch side instead. The surface is continuous
+  // across it (the functions' jumps cancel), so the two patches meet there.
+  auto split = [](std::vector<ParamBox>& boxes, const std::map<double, int>& mult, bool along_s) {
+    std::vector<ParamBox> cut;
+    for (const ParamBox& b : boxes) {
+      ParamBox rest = b;
+      for (const auto& [x, m] : mult) {
+        if (m < 4) continue;
+        const double lo = along_s ? rest.s0 : rest.t0, hi = along_s ? rest.s1 : rest.t1;
+        if (!(x > lo && x < hi)) continue;
+        ParamBox first = rest;
+        (along_s ? first.s1 : first.t1) = x;
+        (along_s ? rest.s0 : rest.t0) = x;
+        cut.push_back(first);
+      }
+      cut.push_back(rest);
+    }
+    boxes = std::move(cut);
+  };
+  split(rects, ms, true);
+  split(rects, mt, false);
+
   std::vector<NurbsPatch> out;
   for (const ParamBox& r : rects) {
     NurbsPatch np;

@@ -9,7 +9,10 @@
 /// every blending function is a combination of the patch's B-splines: N_A = sum_ij a_Ai b_Aj N_i
 /// N_j by Boehm refinement of its two knot vectors, and P^w_ij = sum_A a_Ai b_Aj P^w_A. The patch
 /// evaluates to the T-spline at the same (s, t), rational where the weights (or a non-standard
-/// mesh) make it so.
+/// mesh) make it so. A knot line where some blending function has multiplicity 4 (a ray that
+/// sees four rows at one knot value, as refinement beside a disappearing chine can leave) cannot
+/// lie inside a cubic NURBS, so the rectangles are cut along it: the function is discontinuous
+/// there, the surface is not (the jumps cancel), and the two patches meet along the line.
 ///
 /// A surface without a global chart (star points: star/d_patch.h) is cut into rectangles of
 /// faces instead: each grown from a face, a strip of faces at a time, while the faces fit edge to
