@@ -139,6 +139,11 @@ int run_refine(const RefineCliOptions& o) {
     std::cout << ", " << r.for_suitability.size() << " for analysis-suitability";
   std::cout << " (" << r.rounds << " rounds); " << t.editor().last_rebuilt()
             << " Bezier elements rebuilt\n";
+  for (const KnotLine& l : r.lengthened)
+    std::cout << "lengthened the row " << (l.constant_s ? "s=" : "t=") << l.value << " to ["
+              << l.from << ", " << l.to
+              << "]: as asked it would give a new point a blending function that is zero "
+                 "everywhere (rows at zero knot distance meet there)\n";
   if (!r.requested.empty() || !r.forced.empty()) {
     std::cout << "new control points:";
     for (VertexId v : r.requested) std::cout << " " << v.idx();

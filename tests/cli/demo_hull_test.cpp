@@ -274,7 +274,8 @@ namespace {
 // discontinuous there, the jumps cancelling in the surface): the conversion cuts the patch along
 // that line. Over random points inside faces of the hull, every refinement either is refused with
 // a reason or converts, each patch equal to the T-spline at random parameters to 1e-12.
-void expect_converts_exactly(const TSpline& ts, std::mt19937& rng) {
+void expect_converts_exactly(const TSpline& ts, unsigned seed) {
+  std::mt19937 rng(seed);
   std::vector<NurbsPatch> patches;
   ASSERT_NO_THROW(patches = to_nurbs(ts));
   const DirectEvaluator direct(ts);
@@ -296,10 +297,37 @@ TEST(DemoHullRefined, TheCaseBesideTheChineConvertsExactly) {
   const TSpline ts = make_demo_model().surface("hull").surface;
   const TSpline fine = refine(ts, lines_for(ts, FacePoint{{0.4097, 0.2478}}));
   EXPECT_TRUE(is_valid(validate(fine)));
-  std::mt19937 rng(3);
-  expect_converts_exactly(fine, rng);
+  expect_converts_exactly(fine, 3);
   // The conversion is cut along the line of four rows: one more patch than before.
   EXPECT_GT(to_nurbs(fine).size(), to_nurbs(ts).size());
+}
+
+// Beside the chine's end a cross of two short rows would give a new point a blending function
+// that is zero everywhere: the rows are lengthened until none is, and the result is valid (every
+// weight positive) and exact.
+TEST(DemoHullRefined, RowsThatWouldMakeAZeroFunctionAreLengthened) {
+  const TSpline ts = make_demo_model().surface("hull").surface;
+  const std::vector<KnotLine> asked =
+      lines_for(ts, FacePoint{{0.48756901758052262, 0.27270585709540607}});
+  RefineReport rep;
+  const TSpline fine = refine(ts, asked, {}, &rep);
+  ASSERT_EQ(rep.lengthened.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_LE(rep.lengthened[i].from, asked[i].from);
+    EXPECT_GE(rep.lengthened[i].to, asked[i].to);
+    EXPECT_GT(rep.lengthened[i].to - rep.lengthened[i].from, asked[i].to - asked[i].from);
+  }
+  EXPECT_TRUE(is_valid(validate(fine)));
+  for (std::size_t v = 0; v < fine.n_control_points(); ++v) EXPECT_GT(fine.weight(VertexId(v)), 0);
+  const DirectEvaluator a(ts), b(fine);
+  std::mt19937 rng(9);
+  const ParamBox dom = ts.parameterization().bounds;
+  std::uniform_real_distribution<double> us(dom.s0, dom.s1), ut(dom.t0, dom.t1);
+  for (int k = 0; k < 400; ++k) {
+    const Param p{us(rng), ut(rng)};
+    EXPECT_LE(distance(a.point(p), b.point(p)), 1e-12 * testing::max_coordinate(ts));
+  }
+  expect_converts_exactly(fine, 4);
 }
 
 TEST(DemoHullRefined, EveryRandomFaceRefinementIsRefusedOrConvertsExactly) {
@@ -319,7 +347,7 @@ TEST(DemoHullRefined, EveryRandomFaceRefinementIsRefusedOrConvertsExactly) {
       continue;
     }
     ++refined;
-    expect_converts_exactly(fine, rng);
+    expect_converts_exactly(fine, static_cast<unsigned>(c));
   }
   ::testing::Test::RecordProperty("refined", refined);
   ::testing::Test::RecordProperty("refused", refused);

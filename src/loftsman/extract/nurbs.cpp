@@ -394,29 +394,45 @@ std::vector<NurbsPatch> to_nurbs(const TSpline& ts, const BezierMesh& bm) {
       }
   }
 
-  // A knot line of multiplicity 4 or more (a function there is discontinuous: rows at zero
-  // knot distance seen by one ray, beside a crease) cannot lie inside a cubic NURBS, whose
-  // interior knots are at most triple; it becomes a patch side instead. The surface is continuous
-  // across it (the functions' jumps cancel), so the two patches meet there.
-  auto split = [](std::vector<ParamBox>& boxes, const std::map<double, int>& mult, bool along_s) {
-    std::vector<ParamBox> cut;
-    for (const ParamBox& b : boxes) {
-      ParamBox rest = b;
-      for (const auto& [x, m] : mult) {
-        if (m < 4) continue;
-        const double lo = along_s ? rest.s0 : rest.t0, hi = along_s ? rest.s1 : rest.t1;
-        if (!(x > lo && x < hi)) continue;
-        ParamBox first = rest;
-        (along_s ? first.s1 : first.t1) = x;
-        (along_s ? rest.s0 : rest.t0) = x;
-        cut.push_back(first);
-      }
-      cut.push_back(rest);
-    }
-    boxes = std::move(cut);
+  // A knot line where a blending function has multiplicity 4 (it is discontinuous there: a ray
+  // that sees four rows at one value, beside a crease's end) cannot lie inside a cubic NURBS,
+  // whose interior knots are at most triple; a rectangle that such a function reaches is cut
+  // along it instead. The surface is continuous across the line (the jumps cancel), so the two
+  // patches meet there.
+  struct Cut {
+    bool along_s;  ///< a line of constant s
+    double x;
+    ParamBox support;
   };
-  split(rects, ms, true);
-  split(rects, mt, false);
+  std::vector<Cut> cuts;
+  for (std::size_t v = 0; v < knots.size(); ++v) {
+    if (mesh.is_isolated(VertexId(v))) continue;
+    const LocalKnots& k = knots[v];
+    const ParamBox support{k.s[0], k.s[4], k.t[0], k.t[4]};
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::array<double, 5>& u = axis == 0 ? k.s : k.t;
+      for (int i = 0; i + 3 < 5; ++i)
+        if (u[i] == u[i + 3]) cuts.push_back({axis == 0, u[i], support});
+    }
+  }
+  for (const Cut& c : cuts) {
+    std::vector<ParamBox> next;
+    for (const ParamBox& b : rects) {
+      const double lo = c.along_s ? b.s0 : b.t0, hi = c.along_s ? b.s1 : b.t1;
+      const bool reaches =
+          c.support.s0 < b.s1 && c.support.s1 > b.s0 && c.support.t0 < b.t1 && c.support.t1 > b.t0;
+      if (!reaches || !(c.x > lo && c.x < hi)) {
+        next.push_back(b);
+        continue;
+      }
+      ParamBox first = b, second = b;
+      (c.along_s ? first.s1 : first.t1) = c.x;
+      (c.along_s ? second.s0 : second.t0) = c.x;
+      next.push_back(first);
+      next.push_back(second);
+    }
+    rects = std::move(next);
+  }
 
   std::vector<NurbsPatch> out;
   for (const ParamBox& r : rects) {

@@ -11,8 +11,9 @@
 /// evaluates to the T-spline at the same (s, t), rational where the weights (or a non-standard
 /// mesh) make it so. A knot line where some blending function has multiplicity 4 (a ray that
 /// sees four rows at one knot value, as refinement beside a disappearing chine can leave) cannot
-/// lie inside a cubic NURBS, so the rectangles are cut along it: the function is discontinuous
-/// there, the surface is not (the jumps cancel), and the two patches meet along the line.
+/// lie inside a cubic NURBS, so a rectangle the function reaches is cut along it: it is
+/// discontinuous there, the surface is not (the jumps cancel), and the two patches meet along the
+/// line.
 ///
 /// A surface without a global chart (star points: star/d_patch.h) is cut into rectangles of
 /// faces instead: each grown from a face, a strip of faces at a time, while the faces fit edge to

@@ -169,6 +169,13 @@ std::string check_refine(const TSpline& ts, const std::vector<KnotLine>& lines) 
 
 namespace {
 
+/// A refinement that would leave control points with no share of the surface: the requested rows
+/// may be extended and tried again.
+class ZeroShare : public InvalidModel {
+ public:
+  using InvalidModel::InvalidModel;
+};
+
 TSpline refine_attempt(const TSpline& ts, const std::vector<KnotLine>& lines,
                        const RefineOptions& options, bool by_rays, RefineReport& rep) {
   rep = {};
@@ -252,8 +259,7 @@ TSpline refine_attempt(const TSpline& ts, const std::vector<KnotLine>& lines,
          << (d == 's' ? k.s[0] : k.t[0]) << ", where rows at zero knot distance meet";
     else
       os << ": the refined blending functions are linearly dependent there";
-    os << "; refine a little further from the crease, or insert full rows there";
-    throw InvalidModel(os.str());
+    throw ZeroShare(os.str());
   }
   for (std::size_t v = 0; v < r.points.size(); ++v) {
     if (fine.mesh().is_isolated(VertexId(v))) continue;
@@ -277,11 +283,46 @@ TSpline refine(const TSpline& ts, const std::vector<KnotLine>& lines, const Refi
   if (const std::string why = check_refine(ts, lines); !why.empty()) throw InvalidInput(why);
   RefineReport rep;
   TSpline out;
-  try {
-    out = refine_attempt(ts, lines, options, false, rep);
-  } catch (const InvalidModel&) {
-    out = refine_attempt(ts, lines, options, true, rep);  // the second count; its failure is final
+  auto attempt = [&](const std::vector<KnotLine>& request) {
+    try {
+      return refine_attempt(ts, request, options, false, rep);
+    } catch (const InvalidModel&) {
+      return refine_attempt(ts, request, options, true, rep);  // the second count
+    }
+  };
+  // Beside partial zero-interval rows a new point can get a blending function that is zero
+  // everywhere (its five knots one way equal). The rows asked for are then lengthened, each to
+  // twice its length about its middle within the domain, until no such point is made or they
+  // span the domain.
+  const ParamBox dom = ts.parameterization().bounds;
+  std::vector<KnotLine> request = lines;
+  for (int round = 0;; ++round) {
+    try {
+      out = attempt(request);
+      break;
+    } catch (const ZeroShare& e) {
+      bool grew = false;
+      for (KnotLine& l : request) {
+        const double lo = l.constant_s ? dom.t0 : dom.s0, hi = l.constant_s ? dom.t1 : dom.s1;
+        const double mid = 0.5 * (l.from + l.to), half = std::max(l.to - l.from, 1e-3 * (hi - lo));
+        const double from = std::max(lo, mid - half), to = std::min(hi, mid + half);
+        grew = grew || from < l.from || to > l.to;
+        l.from = std::min(l.from, from);
+        l.to = std::max(l.to, to);
+      }
+      if (!grew || round == 16)
+        throw InvalidModel(std::string(e.what()) +
+                           (round ? "; the rows asked for were lengthened to the whole domain "
+                                    "and the point remains: insert a full row there across the "
+                                    "crease's end"
+                                  : "; refine a little further from the crease, or insert full "
+                                    "rows there"));
+    }
   }
+  if (request.size() == lines.size())
+    for (std::size_t i = 0; i < lines.size(); ++i)
+      if (request[i].from != lines[i].from || request[i].to != lines[i].to)
+        rep.lengthened.push_back(request[i]);
   if (report) *report = std::move(rep);
   return out;
 }

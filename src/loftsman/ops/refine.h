@@ -47,6 +47,9 @@ struct RefineReport {
   int rounds = 0;                         ///< of the violation loop
   std::size_t terms = 0;                  ///< blending-function terms processed, all rounds
   bool analysis_suitable = false;         ///< of the result
+  /// The requested rows that were lengthened, as inserted: beside partial zero-interval rows a
+  /// row as asked would give a new point a blending function that is zero everywhere.
+  std::vector<KnotLine> lengthened;
 };
 
 /// The knot lines that make each kind of request. \throw InvalidInput naming what is wrong (no such
@@ -58,8 +61,12 @@ std::vector<KnotLine> lines_for(const TSpline& ts, const FacePoint& p);
 /// global parameterization), or empty when they can.
 std::string check_refine(const TSpline& ts, const std::vector<KnotLine>& lines);
 
-/// The refined T-spline, equal to `ts` as a surface. \throw InvalidInput with check_refine's
-/// reason; InvalidModel if the loop cannot converge within max_rounds.
+/// The refined T-spline, equal to `ts` as a surface. Where a requested row would leave a new
+/// point with a blending function that is zero everywhere (rows at zero knot distance meeting),
+/// the rows are lengthened (doubled about their middles, at most to the domain) until none is:
+/// RefineReport::lengthened lists them. \throw InvalidInput with check_refine's reason;
+/// InvalidModel if the loop cannot converge within max_rounds, or a zero function remains with
+/// the rows across the whole domain.
 TSpline refine(const TSpline& ts, const std::vector<KnotLine>& lines,
                const RefineOptions& options = {}, RefineReport* report = nullptr);
 
