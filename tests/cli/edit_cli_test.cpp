@@ -67,6 +67,25 @@ TEST_F(Cli, RefinePrintsTheEconomyAndWritesAnExactRefinement) {
   EXPECT_LE(max_deviation(hull_of(before), hull_of(after)), 1e-12 * 12);
 }
 
+// Beside the chine's end the rows asked for are lengthened, and the output says so; the refused
+// line names the point and the knot value.
+TEST_F(Cli, RefineSaysWhichRowsItLengthened) {
+  const std::string model = demo_file(), out = path("lengthened.tspline.json");
+  const Result r =
+      run("refine " + quote(model) +
+          " --surface hull --face 0.48756901758052262 0.27270585709540607 -o " + quote(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("lengthened the row s=0.48756"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("zero everywhere"), std::string::npos) << r.out;
+  EXPECT_TRUE(is_valid(validate(hull_of(read_model(out)))));
+  EXPECT_LE(max_deviation(hull_of(read_model(model)), hull_of(read_model(out))), 1e-12 * 12);
+  const Result bad = run("refine " + quote(model) + " --surface hull --line s=0.61 --range 0.45 " +
+                         "0.9 -o " + quote(path("x.json")));
+  expect_one_line_error(bad, model);
+  EXPECT_NE(bad.err.find("five t-knots are all 0.375"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(path("x.json")));
+}
+
 TEST_F(Cli, DeleteExactOnlyWhatCarriesNoShape) {
   const std::string model = demo_file(), refined = path("r.tspline.json");
   ASSERT_EQ(
