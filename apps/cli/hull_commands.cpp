@@ -18,6 +18,7 @@
 #include "loftsman/hull/stability.h"
 #include "loftsman/hull/weights.h"
 #include "loftsman/io/atomic_file.h"
+#include "loftsman/io/json_io.h"
 #include "loftsman/io/model_hull.h"
 
 namespace loftsman::cli {
@@ -156,9 +157,8 @@ json weights_json(const WeightSummary& w, const LoadingResult& r) {
             {"b", point_json(r.state.b)}}}};
 }
 
-std::vector<WeightItem> parse_weight_items_json(const std::string& text) {
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw InvalidInput("not valid JSON");
+std::vector<WeightItem> parse_weight_items_json(const std::string& text, const std::string& file) {
+  const json j = parse_json_strict(text, file);
   const json& arr = j.is_object() && j.contains("items") ? j["items"] : j;
   if (!arr.is_array()) throw InvalidInput("expected an array of items (or {\"items\": [...]})");
   std::vector<WeightItem> out;
@@ -357,10 +357,16 @@ int run_lines(const LinesOptions& o) {
     });
     for (int k = 1; k <= *o.buttocks; ++k) lp.buttocks.push_back(0.5 * b * k / (*o.buttocks + 1));
   }
-  guarded(o.model, [&] {
-    write_lines_plan(*h.hull, o.output, lp);
-    return 0;
-  });
+  const bool pdf = o.output.size() > 4 && o.output.compare(o.output.size() - 4, 4, ".pdf") == 0;
+  const std::string svg =
+      pdf ? std::string() : guarded(o.model, [&] { return lines_plan_svg(*h.hull, lp); });
+  if (pdf)
+    guarded(o.model, [&] {
+      write_lines_plan_pdf(*h.hull, o.output, lp);
+      return 0;
+    });
+  else
+    write_file_atomic(o.output, svg);
   std::cout << "wrote " << o.output << ": lines plan, " << o.stations << " stations, DWL "
             << fmt(lp.design_draft) << " " << h.model.units << "\n";
   return 0;
@@ -483,7 +489,7 @@ int run_weights(const WeightsOptions& o) {
   text << in.rdbuf();
   const std::vector<WeightItem> items = [&] {
     try {
-      return o.items.ends_with(".json") ? parse_weight_items_json(text.str())
+      return o.items.ends_with(".json") ? parse_weight_items_json(text.str(), o.items)
                                         : parse_weight_items_csv(text.str());
     } catch (const Error& e) {
       throw CliError(o.items, e.what());

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "loftsman/core/format.h"
 #include "loftsman/hull/hydrostatics.h"
+#include "loftsman/io/atomic_file.h"
 #include "loftsman/io/json_io.h"
 #include "loftsman/io/mesh_io.h"
 #include "loftsman/io/model_hull.h"
@@ -120,14 +121,9 @@ struct CurvesFile {
 };
 
 CurvesFile read_curves(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw IoError({file, 0, ""}, "cannot open: no such file or not readable");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw IoError({file, 0, ""}, std::string("not JSON: ") + e.what());
-  }
+  if (std::filesystem::is_directory(file))
+    throw IoError({file, 0, ""}, "is a directory, not a curves file");
+  const nlohmann::json j = parse_json_strict(read_file(file), file);
   CurvesFile out;
   auto numbers = [&](const nlohmann::json& a, const std::string& ptr) {
     if (!a.is_array()) throw IoError({file, 0, ptr}, "must be an array of numbers");

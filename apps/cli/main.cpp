@@ -4,6 +4,7 @@
 // the action that runs it); the commands themselves live in *_command.cpp.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -20,6 +21,24 @@
 namespace {
 
 using namespace loftsman::cli;
+
+// Numbers must be finite: CLI11 reads "nan" and "inf" as doubles, which no length, angle or
+// density can be.
+const CLI::Validator& finite() {
+  static const CLI::Validator v(
+      [](std::string& x) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double d = std::stod(x, &used);
+          if (std::isfinite(d)) return {};
+        } catch (const std::exception&) {
+          return {};  // not a number at all: the option's own conversion says so
+        }
+        return "'" + x + "' is not a finite number";
+      },
+      "FINITE");
+  return v;
+}
 
 constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
@@ -196,7 +215,9 @@ Command register_offsets(CLI::App& app) {
   c->add_option("--units", o->units, "length unit of the offsets (the tables do not say)")
       ->check(CLI::IsMember({"m", "mm", "cm", "ft", "in"}))
       ->capture_default_str();
-  c->add_option("--draft", o->draft, "print the hydrostatics at this draft")->type_name("T");
+  c->add_option("--draft", o->draft, "print the hydrostatics at this draft")
+      ->check(finite())
+      ->type_name("T");
   c->footer(
       "Each station is fitted by a cubic B-spline with its own knots (ends exact, closest-point\n"
       "deviation within --tolerance), the curves are lofted exactly into one T-spline per surface\n"
@@ -266,6 +287,7 @@ Command register_fit(CLI::App& app) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   c->add_option("--draft", o->draft, "also compare the displaced volumes at this draft")
+      ->check(finite())
       ->type_name("T");
   c->add_option("--base", o->base, "mesh targets: a model whose surface parameterizes the points")
       ->type_name("MODEL");
@@ -491,18 +513,24 @@ Command register_hydro(CLI::App& app) {
   auto* c = app.add_subcommand("hydro", "Hydrostatics at a draft, trim and heel: every quantity");
   add_hull_model(c, o->model);
   c->add_option("--draft", o->draft, "draft T at midship from the baseline z = 0, model units")
+      ->check(finite())
       ->required()
       ->type_name("T");
   c->add_option("--trim", o->trim, "trim, degrees, positive by the stern")
+      ->check(finite())
       ->type_name("DEG")
       ->capture_default_str();
   c->add_option("--heel", o->heel, "heel, degrees, positive to starboard")
+      ->check(finite())
       ->type_name("DEG")
       ->capture_default_str();
   c->add_option("--density", o->density,
                 "water density, t/m^3 (default 1.025 sea water; 1.000 fresh)")
+      ->check(finite())
       ->type_name("RHO");
-  c->add_option("--kg", o->kg, "KG for MCT (GMl = KMl - KG; default GMl = BMl)")->type_name("KG");
+  c->add_option("--kg", o->kg, "KG for MCT (GMl = KMl - KG; default GMl = BMl)")
+      ->check(finite())
+      ->type_name("KG");
   c->add_flag("--json", o->json, "one JSON object, keys as in docs/hydrostatics.md");
   c->footer(std::string("Prints draft, trim, heel, x_ref, lpp, lwl, bwl, volume, "
                         "displacement, lcb, tcb, vcb, awp, lcf, tcf,\n"
@@ -519,10 +547,21 @@ Command register_sections(CLI::App& app) {
       "sections", "Plane sections of the hull: stations, waterlines, buttocks, any plane");
   add_hull_model(c, o->model);
   auto* cut = c->add_option_group("planes", "the cutting planes");
-  cut->add_option("--x", o->x, "stations x = V")->type_name("V...")->expected(1, 10000);
-  cut->add_option("--y", o->y, "buttocks y = V")->type_name("V...")->expected(1, 10000);
-  cut->add_option("--z", o->z, "waterlines z = V")->type_name("V...")->expected(1, 10000);
-  cut->add_option("--plane", o->plane, "the plane NX x + NY y + NZ z = D")->type_name("NX NY NZ D");
+  cut->add_option("--x", o->x, "stations x = V")
+      ->check(finite())
+      ->type_name("V...")
+      ->expected(1, 10000);
+  cut->add_option("--y", o->y, "buttocks y = V")
+      ->check(finite())
+      ->type_name("V...")
+      ->expected(1, 10000);
+  cut->add_option("--z", o->z, "waterlines z = V")
+      ->check(finite())
+      ->type_name("V...")
+      ->expected(1, 10000);
+  cut->add_option("--plane", o->plane, "the plane NX x + NY y + NZ z = D")
+      ->check(finite())
+      ->type_name("NX NY NZ D");
   cut->require_option(1);
   c->add_option("-o,--output", o->output, "write .csv or .json (default: CSV on stdout)")
       ->type_name("FILE");
@@ -542,6 +581,7 @@ Command register_lines(CLI::App& app) {
   c->add_option("-o,--output", o->output, "lines.svg or lines.pdf")->required()->type_name("FILE");
   c->add_option("--draft", o->draft,
                 "design draft (default: metadata design_draft, else half the height)")
+      ->check(finite())
       ->type_name("T");
   c->add_option("--stations", o->stations, "stations 0 (AP) .. N (FP)")
       ->check(CLI::Range(2, 200))
@@ -572,7 +612,10 @@ Command register_curves_of_form(CLI::App& app) {
   c->add_option("--drafts", o->drafts, "from, to and the number of drafts")
       ->required()
       ->type_name("FROM TO N");
-  c->add_option("--trim", o->trim, "trim, degrees")->type_name("DEG")->capture_default_str();
+  c->add_option("--trim", o->trim, "trim, degrees")
+      ->check(finite())
+      ->type_name("DEG")
+      ->capture_default_str();
   c->add_flag("--json", o->json, "one JSON object: {model, units, drafts: [hydro objects]}");
   c->footer(std::string("A table of draft, volume, displacement, lcb, vcb, awp, lcf, kmt, "
                         "kml, tpc, mct, wetted surface and\n"
@@ -587,9 +630,14 @@ Command register_stability(CLI::App& app) {
   add_hull_model(c, o->model);
   auto* load = c->add_option_group("load", "the loading");
   load->add_option("--displacement", o->displacement, "displacement, t")->type_name("D");
-  load->add_option("--draft", o->draft, "or the upright draft that displaces it")->type_name("T");
+  load->add_option("--draft", o->draft, "or the upright draft that displaces it")
+      ->check(finite())
+      ->type_name("T");
   load->require_option(1);
-  c->add_option("--kg", o->kg, "KG, model units above the baseline")->required()->type_name("KG");
+  c->add_option("--kg", o->kg, "KG, model units above the baseline")
+      ->check(finite())
+      ->required()
+      ->type_name("KG");
   c->add_option("--lcg", o->lcg, "LCG (default: the upright LCB)")->type_name("X");
   c->add_flag("--free-trim", o->free_trim, "trim freely at each heel (LCB under LCG)");
   c->add_flag("--port", o->port, "heel to port");
@@ -617,7 +665,10 @@ Command register_resistance(CLI::App& app) {
   auto o = std::make_shared<ResistanceCliOptions>();
   auto* c = app.add_subcommand("resistance", "Holtrop-Mennen resistance and effective power");
   add_hull_model(c, o->model);
-  c->add_option("--draft", o->draft, "even-keel draft, model units")->required()->type_name("T");
+  c->add_option("--draft", o->draft, "even-keel draft, model units")
+      ->check(finite())
+      ->required()
+      ->type_name("T");
   c->add_option("--speeds", o->speeds, "from, to (knots) and the number of speeds")
       ->required()
       ->type_name("FROM TO N");
@@ -674,8 +725,11 @@ Command register_report(CLI::App& app) {
       ->type_name("DIR");
   c->add_option("--draft", o->draft,
                 "design draft (default: metadata design_draft, else half the height)")
+      ->check(finite())
       ->type_name("T");
-  c->add_option("--kg", o->kg, "KG for the stability (default 0.6 of the depth)")->type_name("KG");
+  c->add_option("--kg", o->kg, "KG for the stability (default 0.6 of the depth)")
+      ->check(finite())
+      ->type_name("KG");
   c->add_option("--speeds", o->speeds,
                 "resistance speeds: from, to (knots), count (default Fn 0.10-0.45)")
       ->type_name("FROM TO N");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "loftsman/io/json_io.h"
@@ -180,6 +181,26 @@ TEST_F(HullCli, LinesCurvesOfFormStabilityResistanceWeights) {
   EXPECT_GT(wj["condition"]["trim"].get<double>(), 0);  // LCG aft of the LCB: by the stern
   spit(items, "name,mass,x,y\nhull,1,2,3\n");
   expect_one_line_error(run("weights " + quote(demo_file()) + " --items " + quote(items)), items);
+  // JSON items: a key twice in an item is refused with its pointer, not silently the last kept.
+  const std::string jitems = path("items.json");
+  spit(jitems,
+       "[{\"name\": \"hull\", \"mass\": 15, \"mass\": 1, \"x\": 4.5, \"y\": 0, \"z\": 0.9}]");
+  const Result dup = run("weights " + quote(demo_file()) + " --items " + quote(jitems));
+  expect_one_line_error(dup, jitems);
+  EXPECT_NE(dup.err.find("\"mass\" appears twice"), std::string::npos) << dup.err;
+  EXPECT_NE(dup.err.find("/0/mass"), std::string::npos) << dup.err;
+}
+
+// Not-a-number and infinite lengths, angles and densities are usage errors, not garbage output.
+TEST_F(HullCli, NonFiniteNumbersAreRefused) {
+  for (const char* args : {"sections %s --x nan", "sections %s --z 1 inf", "hydro %s --draft inf",
+                           "hydro %s --draft 1 --heel nan", "stability %s --draft 1 --kg -inf"}) {
+    char cmd[256];
+    std::snprintf(cmd, sizeof cmd, args, quote(demo_file()).c_str());
+    const Result r = run(cmd);
+    EXPECT_EQ(r.code, 2) << cmd << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find("is not a finite number"), std::string::npos) << cmd << "\n" << r.err;
+  }
 }
 
 TEST_F(HullCli, ReportAndDemoWriteTheReport) {

@@ -61,5 +61,26 @@ TEST_F(Cli, LoftNamesTheBadPartOfTheCurvesFile) {
   EXPECT_FALSE(std::filesystem::exists(path("x.json")));
 }
 
+// A key twice in one object, JSON that does not parse, and a directory: one line naming the file
+// (and the line or the key), never a library's own message.
+TEST_F(Cli, LoftRefusesDuplicateKeysBadJsonAndDirectories) {
+  const std::string in = path("dup.json");
+  std::string j = curves_json();
+  j.replace(j.find("{"), 1, "{\"params\": [0, 1], \"params\": [0, 1],");
+  std::ofstream(in) << j;
+  const Result d = run("loft " + quote(in) + " -o " + quote(path("x.json")));
+  expect_one_line_error(d, in);
+  EXPECT_NE(d.err.find("\"params\" appears twice"), std::string::npos) << d.err;
+  std::ofstream(in) << "{\"curves\": [";
+  const Result b = run("loft " + quote(in) + " -o " + quote(path("x.json")));
+  expect_one_line_error(b, in);
+  EXPECT_NE(b.err.find("invalid JSON"), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find("json.exception"), std::string::npos) << b.err;
+  const Result dir = run("loft " + quote(dir_.string()) + " -o " + quote(path("x.json")));
+  expect_one_line_error(dir, dir_.string());
+  EXPECT_NE(dir.err.find("is a directory"), std::string::npos) << dir.err;
+  EXPECT_FALSE(std::filesystem::exists(path("x.json")));
+}
+
 }  // namespace
 }  // namespace loftsman::testing

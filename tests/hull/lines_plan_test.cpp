@@ -351,7 +351,7 @@ TEST(LinesPlan, BowDirectionOption) {
   if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "rsvg-convert not installed (Debian librsvg2-bin): PDF not checked";
   const std::string pdf = out_dir() + "/ship.pdf";
-  write_lines_plan(a, pdf, {.name = "Ship-like test hull", .design_draft = sh.T});
+  write_lines_plan_pdf(a, pdf, {.name = "Ship-like test hull", .design_draft = sh.T});
   std::ifstream in(pdf, std::ios::binary);
   std::string head(5, '\0');
   in.read(head.data(), 5);

@@ -156,6 +156,19 @@ TEST_F(AtomicFile, WritingThroughASymlinkReplacesItsTarget) {
   EXPECT_EQ(listing(), (std::set<std::string>{"link.json", "real.json"}));
 }
 
+// A dangling link (its target not there yet) and a relative one: the target is made where the
+// link points, and the link stays a link.
+TEST_F(AtomicFile, WritingThroughADanglingRelativeSymlinkMakesItsTarget) {
+  fs::create_directories(dir_ / "sub");
+  const fs::path link = dir_ / "link.json";
+  fs::create_symlink("sub/real.json", link);
+  ASSERT_FALSE(fs::exists(link));
+  write_file_atomic(link, "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  EXPECT_EQ(read_file(dir_ / "sub" / "real.json"), "new");
+  EXPECT_EQ(listing(), (std::set<std::string>{"link.json", "sub"}));
+}
+
 TEST_F(AtomicFile, RelativePathInTheCurrentDirectory) {
   const fs::path cwd = fs::current_path();
   fs::current_path(dir_);

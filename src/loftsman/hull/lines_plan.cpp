@@ -503,31 +503,40 @@ std::string lines_plan_svg(const HullModel& hull, const LinesPlanOptions& opt) {
   return svg.o.str();
 }
 
-void write_lines_plan(const HullModel& hull, const std::string& path,
-                      const LinesPlanOptions& options) {
+void write_lines_plan_pdf(const HullModel& hull, const std::string& path,
+                          const LinesPlanOptions& options) {
   const std::string svg = lines_plan_svg(hull, options);
-  const bool pdf = path.size() > 4 && path.compare(path.size() - 4, 4, ".pdf") == 0;
-  const std::string target = pdf ? path + ".tmp.svg" : path;
+  // Both files beside the target under temporary names; the PDF is renamed into place whole, so
+  // a failure never leaves a half-written file where the old one was.
+  const std::string tmp_svg = path + ".tmp.svg", tmp_pdf = path + ".tmp.pdf";
   {
-    std::ofstream f(target, std::ios::binary);
+    std::ofstream f(tmp_svg, std::ios::binary);
     f << svg;
-    if (!f) throw Error("lines plan: cannot write " + target);
+    if (!f) {
+      std::remove(tmp_svg.c_str());
+      throw Error("lines plan: cannot write " + tmp_svg);
+    }
   }
-  if (!pdf) return;
   auto quote = [](const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
   };
   const std::string cmd =
-      "rsvg-convert -f pdf -o " + quote(path) + " " + quote(target) + " 2>/dev/null";
+      "rsvg-convert -f pdf -o " + quote(tmp_pdf) + " " + quote(tmp_svg) + " 2>/dev/null";
   const int rc = std::system(cmd.c_str());
-  std::remove(target.c_str());
-  if (rc != 0)
+  std::remove(tmp_svg.c_str());
+  if (rc != 0) {
+    std::remove(tmp_pdf.c_str());
     throw Error(
         "lines plan: rsvg-convert (Debian package librsvg2-bin) failed or is missing; "
         "cannot write " +
         path);
+  }
+  if (std::rename(tmp_pdf.c_str(), path.c_str()) != 0) {
+    std::remove(tmp_pdf.c_str());
+    throw Error("lines plan: cannot write " + path);
+  }
 }
 
 }  // namespace loftsman

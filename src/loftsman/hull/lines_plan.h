@@ -53,10 +53,10 @@ struct LinesPlanOptions {
 /// the hull does not meet the design waterline.
 std::string lines_plan_svg(const HullModel& hull, const LinesPlanOptions& options);
 
-/// Writes the SVG, or a PDF when the path ends in ".pdf" (the SVG rendered by `rsvg-convert -f
-/// pdf`, Debian package librsvg2-bin). \throw Error when the file cannot be written or the
-/// converter is missing or fails.
-void write_lines_plan(const HullModel& hull, const std::string& path,
-                      const LinesPlanOptions& options);
+/// Writes the plan as a PDF (the SVG rendered by `rsvg-convert -f pdf`, Debian package
+/// librsvg2-bin), renamed into place whole. (Write the SVG itself with io/atomic_file.h.)
+/// \throw Error when the file cannot be written or the converter is missing or fails.
+void write_lines_plan_pdf(const HullModel& hull, const std::string& path,
+                          const LinesPlanOptions& options);
 
 }  // namespace loftsman

@@ -68,9 +68,11 @@ void write_file_atomic(const fs::path& path_in, std::string_view contents) {
   // Replace the file a symbolic link points to, not the link.
   fs::path path = path_in;
   std::error_code ec;
-  if (fs::is_symlink(fs::symlink_status(path, ec))) {
-    fs::path target = fs::weakly_canonical(path, ec);
-    if (!ec) path = target;
+  // A dangling link too: its target is made, the link kept. Chains are followed a few steps.
+  for (int hops = 0; hops < 8 && fs::is_symlink(fs::symlink_status(path, ec)); ++hops) {
+    const fs::path target = fs::read_symlink(path, ec);
+    if (ec) break;
+    path = target.is_absolute() ? target : path.parent_path() / target;
   }
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
 

@@ -649,7 +649,7 @@ class Writer {
 
 }  // namespace
 
-Model parse_model(std::string_view text, const std::string& file_label) {
+nlohmann::json parse_json_strict(std::string_view text, const std::string& file_label) {
   StrictDomBuilder builder;
   const bool ok = json::sax_parse(text.begin(), text.end(), &builder);
   if (!ok) {
@@ -668,7 +668,11 @@ Model parse_model(std::string_view text, const std::string& file_label) {
                                                           std::to_string(end - line_start + 1) +
                                                           ": " + builder.error_reason);
   }
-  return Reader(file_label).model(builder.root);
+  return std::move(builder.root);
+}
+
+Model parse_model(std::string_view text, const std::string& file_label) {
+  return Reader(file_label).model(parse_json_strict(text, file_label));
 }
 
 Model read_model(const std::filesystem::path& path) {

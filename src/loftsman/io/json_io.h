@@ -5,6 +5,7 @@
 /// read back is bit-identical. Read errors name the file, the JSON pointer and the reason.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,11 @@ inline constexpr int kFormatVersion = 1;
 /// \throw IoError (file label, line or JSON pointer, reason) on malformed input, and on
 /// topology that is not a T-mesh. Semantic problems (Rule 1 and so on) are left to validate().
 Model parse_model(std::string_view text, const std::string& file_label = "<input>");
+
+/// Any JSON document, strictly: a key twice in one object is an error (nlohmann's own parser keeps
+/// the last), as is a number out of the range of a double. \throw IoError naming the file, the
+/// line and column or the JSON pointer.
+nlohmann::json parse_json_strict(std::string_view text, const std::string& file_label);
 Model read_model(const std::filesystem::path& path);
 
 /// Pretty JSON text of the model.
