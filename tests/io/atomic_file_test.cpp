@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -167,6 +168,23 @@ TEST_F(AtomicFile, WritingThroughADanglingRelativeSymlinkMakesItsTarget) {
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
   EXPECT_EQ(read_file(dir_ / "sub" / "real.json"), "new");
   EXPECT_EQ(listing(), (std::set<std::string>{"link.json", "sub"}));
+}
+
+// A writer killed outright (kill -9) leaves its temporary; the next write of the same file
+// removes it when its process is gone, and leaves a live process's and other files' alone.
+TEST_F(AtomicFile, TheNextWriteRemovesTemporariesOfKilledWriters) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);  // reaped: its pid is free
+  const std::string dead = ".model.json.tmp." + std::to_string(child) + ".0.0",
+                    live = ".model.json.tmp." + std::to_string(::getppid()) + ".0.0",
+                    other = ".other.json.tmp." + std::to_string(child) + ".0.0";
+  for (const std::string& f : {dead, live, other}) write_file_atomic(dir_ / f, "partial");
+  write_file_atomic(dir_ / "model.json", "whole");
+  EXPECT_EQ(read_file(dir_ / "model.json"), "whole");
+  EXPECT_EQ(listing(), (std::set<std::string>{"model.json", live, other}));
 }
 
 TEST_F(AtomicFile, RelativePathInTheCurrentDirectory) {

@@ -1,6 +1,7 @@
 #include "loftsman/io/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -60,6 +61,30 @@ fs::path temp_name(const fs::path& target, unsigned attempt) {
   return p;
 }
 
+// Temporaries of this target left by writers that were killed (kill -9 skips every cleanup):
+// ".NAME.tmp.PID...." whose process is gone. A live writer's file is left alone.
+void remove_stale_temporaries(const fs::path& target) {
+  std::string prefix(1, '.');  // appended, not a + chain: GCC 12's -Wrestrict misfires on those
+  prefix.append(target.filename().string()).append(".tmp.");
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t dot = rest.find('.');
+    if (dot == 0 || dot == std::string::npos) continue;
+    const std::string pid_text = rest.substr(0, dot);
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9)
+      continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid == ::getpid()) continue;  // this process's own writers, perhaps in other threads
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+}
+
 }  // namespace
 
 void write_file_atomic(const fs::path& path_in, std::string_view contents) {
@@ -75,6 +100,7 @@ void write_file_atomic(const fs::path& path_in, std::string_view contents) {
     path = target.is_absolute() ? target : path.parent_path() / target;
   }
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  remove_stale_temporaries(path);
 
   int fd = -1;
   fs::path tmp;

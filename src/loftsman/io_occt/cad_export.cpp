@@ -348,7 +348,8 @@ CadExportReport export_cad_patches(const std::vector<std::vector<NurbsPatch>>& s
     }
     sewing.Perform();
     if (sewing.NbDeletedFaces() > 0)
-      throw InvalidModel(std::to_string(sewing.NbDeletedFaces()) +
+      throw InvalidModel("cannot write " + path.string() + ": " +
+                         std::to_string(sewing.NbDeletedFaces()) +
                          " NURBS patches are smaller than the sewing tolerance " +
                          std::to_string(tol) + "; remove the degenerate faces of the T-spline");
     const TopoDS_Shape sewn = sewing.SewedShape();
