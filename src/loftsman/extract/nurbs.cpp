@@ -38,10 +38,16 @@ std::pair<int, std::vector<double>> coefficients(const std::array<double, 5>& k,
                                                  const std::vector<double>& U) {
   std::map<double, int> m;
   for (double x : k) ++m[x];
-  std::map<double, int> mu;
-  for (double u : U) ++mu[u];
-  for (auto& [u, c] : mu)
-    if (u > k[0] && u < k[4]) m[u] = std::max(m[u], c);
+  // U is sorted: only its knots inside the support matter, found by bisection (a patch of a
+  // large grid has thousands, and every function is refined by a handful).
+  const auto lo = std::upper_bound(U.begin(), U.end(), k[0]);
+  const auto hi = std::lower_bound(lo, U.end(), k[4]);
+  for (auto it = lo; it != hi;) {
+    const auto run = std::upper_bound(it, hi, *it);
+    int& c = m[*it];
+    c = std::max(c, static_cast<int>(run - it));
+    it = run;
+  }
   std::vector<double> fine;
   for (auto& [v, c] : m) fine.insert(fine.end(), static_cast<std::size_t>(c), v);
   const std::vector<double> c = refine_cubic(k, fine);
@@ -50,9 +56,10 @@ std::pair<int, std::vector<double>> coefficients(const std::array<double, 5>& k,
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (fine[i] < U.front() || fine[i + 4] > U.back()) continue;
     if (first < 0) {
-      for (std::size_t j = 0; j + 4 < U.size(); ++j)
-        if (std::equal(U.begin() + j, U.begin() + j + 5, fine.begin() + i)) {
-          first = static_cast<int>(j);
+      for (auto j = std::lower_bound(U.begin(), U.end(), fine[i]);
+           j != U.end() && *j == fine[i] && j + 4 < U.end(); ++j)
+        if (std::equal(j, j + 5, fine.begin() + static_cast<std::ptrdiff_t>(i))) {
+          first = static_cast<int>(j - U.begin());
           break;
         }
       if (first < 0)
