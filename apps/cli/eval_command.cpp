@@ -240,7 +240,15 @@ int run_eval(const EvalOptions& o) {
       return std::pair<std::string, std::string>(
           o.model, "grid point (" + std::to_string(i) + ", " + std::to_string(j) + ") at ");
     };
-    for (int j = 0; j < n; ++j)
+    // Faces that tile the bounding rectangle hold every grid point: then the points stream out
+    // at once instead of after n^2 checks (a --grid of 10^5 checked 10^10 first).
+    const Parameterization& pz = ns->surface.parameterization();
+    double area = 0;
+    for (std::size_t f = 0; f < pz.face_box.size(); ++f)
+      if (pz.face_in_domain[f]) area += pz.face_box[f].width() * pz.face_box[f].height();
+    const bool rectangle =
+        std::abs(area - b.width() * b.height()) <= 1e-12 * b.width() * b.height();
+    for (int j = 0; j < n && !rectangle; ++j)
       for (int i = 0; i < n; ++i)
         if (!ev->in_domain(at(i, j))) {
           const auto [file, what] = where(i, j);
