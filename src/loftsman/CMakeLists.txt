@@ -11,7 +11,7 @@ loftsman_layer(extract SOURCES extract/support_walk.cpp extract/bezier_mesh.cpp 
 loftsman_layer(eval SOURCES eval/evaluator.cpp eval/differential.cpp eval/surface_evaluator.cpp eval/element_grids.cpp eval/tessellate.cpp eval/closest_point.cpp DEPS loftsman_extract)
 file(GLOB ops_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ops/*.cpp)
 loftsman_layer(ops SOURCES ${ops_srcs} DEPS loftsman_eval)
-loftsman_layer(io SOURCES io/model.cpp io/atomic_file.cpp io/json_io.cpp io/mesh_io.cpp io/offsets.cpp io/tsm.cpp io/tsm_chart.cpp io/tsm_import.cpp io/tsm_export.cpp
+loftsman_layer(io SOURCES io/model.cpp io/atomic_file.cpp io/isolated.cpp io/json_io.cpp io/mesh_io.cpp io/offsets.cpp io/tsm.cpp io/tsm_chart.cpp io/tsm_import.cpp io/tsm_export.cpp
   io/model_hull.cpp DEPS loftsman_eval loftsman_hull nlohmann_json::nlohmann_json)
 find_package(OpenCASCADE REQUIRED)
 loftsman_layer(io_occt SOURCES io_occt/occt_session.cpp io_occt/cad_format.cpp io_occt/cad_export.cpp io_occt/cad_import.cpp io_occt/mesh_read.cpp DEPS loftsman_io loftsman_extract TKernel TKMath TKG3d TKG2d TKBRep TKTopAlgo TKGeomBase TKGeomAlgo TKShHealing TKXSBase TKIGES TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKSTL TKRWMesh)

@@ -404,6 +404,20 @@ TEST_F(Cli, ExportRefusesBadRequests) {
   EXPECT_EQ(run("export " + quote(model)).code, 2);  // -o is required
 }
 
+// Files a mutation of the demo's exports made, on which OpenCASCADE's readers crash (SIGSEGV):
+// the import runs in a child process, so the command says so in one line, exit 1, and writes
+// nothing.
+TEST_F(Cli, ImportOfFilesThatCrashTheReaderIsOneLineError) {
+  const fs::path dir = fs::path(LOFTSMAN_SOURCE_DIR) / "tests" / "fixtures" / "crashers";
+  for (const char* name : {"demo_hull_mutated_1.igs", "demo_hull_mutated_2.step"}) {
+    const std::string file = (dir / name).string(), out = path("x.tspline.json");
+    const Result r = run("import " + quote(file) + " -o " + quote(out));
+    expect_one_line_error(r, file);
+    EXPECT_NE(r.err.find("the reader crashed on it"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(Cli, ImportReadsTheSeries60Hull) {
   const std::string igs = std::string(LOFTSMAN_SHARED_DATA) + "/nurbs/s60.igs";
   const std::string out = path("s60.tspline.json");

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -81,6 +82,32 @@ TEST(MeshRead, RefusesWhatItCannotRead) {
   std::ofstream(dir / "junk.obj") << "this is not an obj file\n";
   EXPECT_THROW(read_mesh_points(dir / "junk.obj"), IoError);
   EXPECT_THROW(read_mesh_points(dir / "points.ply"), InvalidInput);
+  fs::remove_all(dir);
+}
+
+// A binary STL cut short (its header announces more triangles than follow) is refused, not read
+// in part; one whose header announces 2^28 triangles in a few bytes is refused before any reader
+// tries to allocate for them.
+TEST(MeshRead, RefusesATruncatedBinaryStl) {
+  const TSpline ts = testing::shaped(testing::partial_line_mesh(), 2);
+  const TriangleMesh tm = tessellate(BezierMesh(ts), {.chordal_tolerance = 0.01});
+  const fs::path dir = temp_dir(), f = dir / "sheet.stl";
+  write_mesh({{"sheet", tm}}, "m", f);
+  const auto size = fs::file_size(f);
+  fs::resize_file(f, size - 30);
+  try {
+    read_mesh(f);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(e.reason().find("truncated or damaged binary STL"), std::string::npos) << e.reason();
+    EXPECT_EQ(e.where().file, f.string());
+  }
+  std::string huge(84, ' ');
+  const std::uint32_t n = 268435456u;
+  std::memcpy(huge.data() + 80, &n, 4);
+  huge += std::string(1000, '\0');
+  std::ofstream(dir / "huge.stl", std::ios::binary) << huge;
+  EXPECT_THROW(read_mesh(dir / "huge.stl"), IoError);
   fs::remove_all(dir);
 }
 

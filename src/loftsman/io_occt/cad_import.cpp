@@ -38,6 +38,8 @@
 #include <utility>
 
 #include "loftsman/core/errors.h"
+#include "loftsman/io/isolated.h"
+#include "loftsman/io/json_io.h"
 #include "loftsman/io_occt/occt_session.h"
 #include "loftsman/knots/builders.h"
 
@@ -288,14 +290,10 @@ ReadResult read_step(const fs::path& path) {
   return r;
 }
 
-}  // namespace
-
-Model import_cad(const fs::path& path, CadImportReport* report) {
-  const CadFormat format = cad_format_from_path(path);
-  check_readable(path);
+// The import itself, run in the isolated child.
+Model import_here(const fs::path& path, CadFormat format, CadImportReport& rep) {
   const FileLocation where{path.string(), 0, ""};
   Model m;
-  CadImportReport rep;
   {
     std::lock_guard<std::mutex> lock(occt_detail::occt_mutex());
     occt_detail::QuietMessenger quiet;
@@ -336,6 +334,64 @@ Model import_cad(const fs::path& path, CadImportReport* report) {
   m.units = rep.units;
   m.metadata["source"] = path.filename().string();
   m.metadata["source_format"] = format == CadFormat::kIges ? "IGES" : "STEP";
+  return m;
+}
+
+// The report and the model as the child sends them: the report's JSON, a NUL, the model's.
+std::string pack(const Model& m, const CadImportReport& rep) {
+  nlohmann::json faces = nlohmann::json::array();
+  for (const CadFaceInfo& f : rep.face_info)
+    faces.push_back({{"surface_type", f.surface_type},
+                     {"u_degree", f.u_degree},
+                     {"v_degree", f.v_degree},
+                     {"nu", f.nu},
+                     {"nv", f.nv},
+                     {"rational", f.rational},
+                     {"trimmed", f.trimmed},
+                     {"reversed", f.reversed}});
+  const nlohmann::json r{{"faces", rep.faces},
+                         {"control_points", rep.control_points},
+                         {"face_info", faces},
+                         {"warnings", rep.warnings},
+                         {"units", rep.units}};
+  std::string out = r.dump();
+  out.push_back('\0');
+  out += to_json_string(m);
+  return out;
+}
+
+Model unpack(const std::string& bytes, const fs::path& path, CadImportReport& rep) {
+  const std::size_t nul = bytes.find('\0');
+  if (nul == std::string::npos) throw IoError({path.string(), 0, ""}, "the reader's answer is cut");
+  const nlohmann::json r = parse_json_strict(std::string_view(bytes).substr(0, nul), path.string());
+  rep.faces = r.at("faces").get<std::size_t>();
+  rep.control_points = r.at("control_points").get<std::size_t>();
+  for (const nlohmann::json& f : r.at("face_info"))
+    rep.face_info.push_back({f.at("surface_type").get<std::string>(), f.at("u_degree").get<int>(),
+                             f.at("v_degree").get<int>(), f.at("nu").get<int>(),
+                             f.at("nv").get<int>(), f.at("rational").get<bool>(),
+                             f.at("trimmed").get<bool>(), f.at("reversed").get<bool>()});
+  rep.warnings = r.at("warnings").get<std::vector<std::string>>();
+  rep.units = r.at("units").get<std::string>();
+  return parse_model(std::string_view(bytes).substr(nul + 1), path.string());
+}
+
+}  // namespace
+
+Model import_cad(const fs::path& path, CadImportReport* report) {
+  const CadFormat format = cad_format_from_path(path);
+  check_readable(path);
+  // OpenCASCADE's readers crash on malformed files: they run in a child process with limits
+  // (io/isolated.h), whose crash becomes an IoError naming the file.
+  const std::string bytes = run_isolated(
+      [&] {
+        CadImportReport rep;
+        const Model m = import_here(path, format, rep);
+        return pack(m, rep);
+      },
+      path.string());
+  CadImportReport rep;
+  Model m = unpack(bytes, path, rep);
   if (report) *report = std::move(rep);
   return m;
 }
