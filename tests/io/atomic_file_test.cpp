@@ -187,6 +187,21 @@ TEST_F(AtomicFile, TheNextWriteRemovesTemporariesOfKilledWriters) {
   EXPECT_EQ(listing(), (std::set<std::string>{"model.json", live, other}));
 }
 
+// A device or a directory is not read (validate /dev/zero grew past 1.8 GB before).
+TEST_F(AtomicFile, ReadsOnlyRegularFiles) {
+  for (const fs::path& p : {fs::path("/dev/zero"), dir_}) {
+    try {
+      read_file(p);
+      FAIL() << p;
+    } catch (const IoError& e) {
+      EXPECT_EQ(e.where().file, p.string());
+      EXPECT_NE(e.reason().find(p == dir_ ? "is a directory" : "not a regular file"),
+                std::string::npos)
+          << e.reason();
+    }
+  }
+}
+
 TEST_F(AtomicFile, RelativePathInTheCurrentDirectory) {
   const fs::path cwd = fs::current_path();
   fs::current_path(dir_);
@@ -227,7 +242,7 @@ TEST_F(AtomicFile, ReadErrorsNameTheFileAndTheReason) {
     read_file(dir_);
     ADD_FAILURE() << "no exception";
   } catch (const IoError& e) {
-    EXPECT_NE(e.reason().find("Is a directory"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("is a directory, not a file"), std::string::npos) << e.reason();
   }
 }
 

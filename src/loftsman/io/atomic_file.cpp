@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <system_error>
 
 #include "loftsman/core/errors.h"
@@ -15,6 +16,9 @@ namespace loftsman {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// The largest file read_file reads (a 10^6-point model is about 200 MiB of JSON).
+constexpr std::uint64_t kMaxReadBytes = 4ull << 30;
 
 // `err` is an errno value, read by the caller before anything else can change it.
 [[noreturn]] void fail(const fs::path& path, const std::string& what, int err) {
@@ -164,7 +168,24 @@ std::string read_file(const fs::path& path) {
     const int err = errno;
     fail(path, "cannot open", err);
   }
+  // Only regular files, and none larger than the limit: a device such as /dev/zero, or a file of
+  // gigabytes, would be read without end.
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw IoError(FileLocation{path.string(), 0, ""},
+                  S_ISDIR(st.st_mode) ? "is a directory, not a file"
+                                      : "is not a regular file (a device, a pipe or a socket)");
+  }
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxReadBytes) {
+    ::close(fd);
+    throw IoError(FileLocation{path.string(), 0, ""},
+                  "is " + std::to_string(st.st_size / (1024 * 1024)) + " MiB, more than the " +
+                      std::to_string(kMaxReadBytes / (1024 * 1024)) +
+                      " MiB a model or data file may have");
+  }
   std::string out;
+  out.reserve(static_cast<std::size_t>(st.st_size));
   char buf[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
