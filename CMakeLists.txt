@@ -10,8 +10,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(LOFTSMAN_TESTS "Build the tests" ON)
 option(LOFTSMAN_BENCH "Build the benchmarks" OFF)
 option(LOFTSMAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LOFTSMAN_WERROR "Treat warnings as errors (on here and in CI; turn it off for a compiler \
+whose warnings this code was not checked against)" ON)
 
-add_compile_options(-Wall -Wextra -Werror)
+add_compile_options(-Wall -Wextra)
+if(LOFTSMAN_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(LOFTSMAN_SANITIZE)
   # g++ 12's -Wmaybe-uninitialized gives false positives inside libstdc++ (std::function in
   # <regex>) once ASan instruments the code; the sanitizers themselves check the real thing.

@@ -4,7 +4,7 @@ BUILD      ?= build
 JOBS       ?= $(shell nproc)
 CMAKE_ARGS ?=
 
-.PHONY: all deps configure build demo test bench sanitize format clean
+.PHONY: all deps configure build demo test bench sanitize format format-check clean
 
 all: build
 
@@ -41,6 +41,10 @@ sanitize: deps
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cpp')
+
+# Fails, naming the files, when a source is not formatted by the repository's .clang-format.
+format-check: deps
+	clang-format --dry-run --Werror $$(git ls-files '*.h' '*.cpp')
 
 clean:
 	rm -rf $(BUILD) build-sanitize build-bench

@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libgtest-dev
       libgmock-dev libbenchmark-dev libtbb-dev libocct-foundation-dev libocct-modeling-data-dev
-      libocct-modeling-algorithms-dev libocct-data-exchange-dev python3-jsonschema librsvg2-bin)
+      libocct-modeling-algorithms-dev libocct-data-exchange-dev python3-jsonschema librsvg2-bin clang-format)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
