@@ -1,6 +1,6 @@
-// Evaluation (Bezier cache and direct) against OpenCASCADE's Geom_BSplineSurface on the same bicubic surface (points
-// with normals, one core), extraction time of a large T-mesh, and the cost of a control-point move
-// on a small and a large mesh. Ratios are printed after the runs.
+// Evaluation (Bezier cache and direct) against OpenCASCADE's Geom_BSplineSurface on the same
+// bicubic surface (points with normals, one core), extraction time of a large T-mesh, and the cost
+// of a control-point move on a small and a large mesh. Ratios are printed after the runs.
 
 #include <benchmark/benchmark.h>
 
@@ -34,7 +34,8 @@ TensorGrid make_grid(int n) {
     g.v_knots.push_back(k);
   }
   for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) g.points.push_back({1.0 * i, 1.0 * j, std::sin(0.3 * i) * std::cos(0.2 * j)});
+    for (int i = 0; i < n; ++i)
+      g.points.push_back({1.0 * i, 1.0 * j, std::sin(0.3 * i) * std::cos(0.2 * j)});
   return g;
 }
 
@@ -105,7 +106,8 @@ void BM_Scattered_Loftsman(benchmark::State& st) {
 void BM_Scattered_OCCT(benchmark::State& st) {
   std::vector<PointNormal> out(fx().params.size());
   for (auto _ : st) {
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = occt_point_normal(*fx().occt, fx().params[i].s, fx().params[i].t);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = occt_point_normal(*fx().occt, fx().params[i].s, fx().params[i].t);
     benchmark::DoNotOptimize(out.data());
   }
   st.SetItemsProcessed(st.iterations() * static_cast<long>(out.size()));
@@ -134,7 +136,8 @@ void BM_Grid_OCCT(benchmark::State& st) {
   for (auto _ : st) {
     // Row by row, so OpenCASCADE's span cache is reused along each row.
     for (std::size_t j = 0; j < g.size(); ++j)
-      for (std::size_t i = 0; i < g.size(); ++i) out[i + g.size() * j] = occt_point_normal(*fx().occt, g[i], g[j]);
+      for (std::size_t i = 0; i < g.size(); ++i)
+        out[i + g.size() * j] = occt_point_normal(*fx().occt, g[i], g[j]);
     benchmark::DoNotOptimize(out.data());
   }
   st.SetItemsProcessed(st.iterations() * static_cast<long>(out.size()));
@@ -177,7 +180,10 @@ void BM_Extract(benchmark::State& st) {
   // One untimed construction first: in a fresh process on a virtual machine, the first touch of
   // guest memory (about 700 MB here for 1000 x 1000) costs as much again as the extraction; an
   // editor pays it once per session, not per rebuild. docs/performance.md gives both figures.
-  { BezierMesh warm(ts); benchmark::DoNotOptimize(warm.n_elements()); }
+  {
+    BezierMesh warm(ts);
+    benchmark::DoNotOptimize(warm.n_elements());
+  }
   for (auto _ : st) {
     BezierMesh bm(ts);
     benchmark::DoNotOptimize(bm.n_elements());

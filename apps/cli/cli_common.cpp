@@ -85,7 +85,9 @@ std::string range(const std::optional<ParamBox>& b, bool s_axis) {
                 : "[" + number(b->t0) + ", " + number(b->t1) + "]";
 }
 
-std::string count(const std::optional<std::size_t>& n) { return n ? std::to_string(*n) : "-"; }
+std::string count(const std::optional<std::size_t>& n) {
+  return n ? std::to_string(*n) : "-";
+}
 
 nlohmann::ordered_json json_count(const std::optional<std::size_t>& n) {
   return n ? nlohmann::ordered_json(*n) : nlohmann::ordered_json(nullptr);
@@ -102,7 +104,8 @@ std::string validity(std::size_t errors, std::size_t warnings) {
 
 }  // namespace
 
-std::vector<const NamedSurface*> select_surfaces(const Model& m, const std::string& name, const std::string& file) {
+std::vector<const NamedSurface*> select_surfaces(const Model& m, const std::string& name,
+                                                 const std::string& file) {
   std::vector<const NamedSurface*> out;
   if (name.empty()) {
     for (const NamedSurface& ns : m.surfaces) out.push_back(&ns);
@@ -166,12 +169,22 @@ std::string format_summary(const ModelSummary& s) {
     const char* label;
     std::vector<std::string> cells;
   };
-  std::vector<Row> rows = {{"surface", {}},        {"control points", {}}, {"faces", {}},
-                           {"edges", {}},          {"T-junctions", {}},    {"star points", {}},
-                           {"boundary edges", {}}, {"s domain", {}},       {"t domain", {}},
+  std::vector<Row> rows = {{"surface", {}},
+                           {"control points", {}},
+                           {"faces", {}},
+                           {"edges", {}},
+                           {"T-junctions", {}},
+                           {"star points", {}},
+                           {"boundary edges", {}},
+                           {"s domain", {}},
+                           {"t domain", {}},
                            {"analysis-suitable", {}},
-                           {"Bezier elements", {}}, {"NURBS patches", {}}, {"NURBS control points", {}},
-                           {"errors", {}},         {"warnings", {}},       {"validity", {}}};
+                           {"Bezier elements", {}},
+                           {"NURBS patches", {}},
+                           {"NURBS control points", {}},
+                           {"errors", {}},
+                           {"warnings", {}},
+                           {"validity", {}}};
   for (const SurfaceSummary& f : s.surfaces) {
     const std::string cells[] = {f.name,
                                  std::to_string(f.control_points),
@@ -215,22 +228,23 @@ nlohmann::ordered_json summary_json(const ModelSummary& s) {
     json domain = nullptr;
     if (f.domain)
       domain = {{"s", {f.domain->s0, f.domain->s1}}, {"t", {f.domain->t0, f.domain->t1}}};
-    surfaces.push_back({{"name", f.name},
-                        {"control_points", f.control_points},
-                        {"faces", f.faces},
-                        {"edges", f.edges},
-                        {"t_junctions", f.t_junctions},
-                        {"star_points", f.star_points},
-                        {"boundary_edges", f.boundary_edges},
-                        {"domain", domain},
-                        {"analysis_suitable", f.analysis_suitable ? nlohmann::ordered_json(*f.analysis_suitable)
-                                                                  : nlohmann::ordered_json(nullptr)},
-                        {"bezier_elements", json_count(f.bezier_elements)},
-                        {"nurbs_patches", json_count(f.nurbs_patches)},
-                        {"nurbs_control_points", json_count(f.nurbs_control_points)},
-                        {"valid", f.errors == 0},
-                        {"errors", f.errors},
-                        {"warnings", f.warnings}});
+    surfaces.push_back(
+        {{"name", f.name},
+         {"control_points", f.control_points},
+         {"faces", f.faces},
+         {"edges", f.edges},
+         {"t_junctions", f.t_junctions},
+         {"star_points", f.star_points},
+         {"boundary_edges", f.boundary_edges},
+         {"domain", domain},
+         {"analysis_suitable", f.analysis_suitable ? nlohmann::ordered_json(*f.analysis_suitable)
+                                                   : nlohmann::ordered_json(nullptr)},
+         {"bezier_elements", json_count(f.bezier_elements)},
+         {"nurbs_patches", json_count(f.nurbs_patches)},
+         {"nurbs_control_points", json_count(f.nurbs_control_points)},
+         {"valid", f.errors == 0},
+         {"errors", f.errors},
+         {"warnings", f.warnings}});
   }
   json model_violations = json::array();
   for (const Violation& v : s.model_violations)

@@ -42,7 +42,8 @@ auto guarded(const std::string& file, F&& f) {
 std::string one_line(const std::string& text);
 
 /// The model's surfaces, or only the one named (empty: all). \throw CliError naming `file`.
-std::vector<const NamedSurface*> select_surfaces(const Model& m, const std::string& name, const std::string& file);
+std::vector<const NamedSurface*> select_surfaces(const Model& m, const std::string& name,
+                                                 const std::string& file);
 
 /// Writes the surfaces to `out`: IGES/STEP by exact NURBS conversion, OBJ/STL/PLY/GLB by adaptive
 /// tessellation (default tolerance 0.1 % of the control net's size). Returns the report lines.

@@ -35,7 +35,7 @@ struct EvalOptions {
   std::optional<std::string> params;  ///< file of "s t" lines; "-" reads stdin
   /// file of "face u v" lines ((u, v) in [0, 1]^2 across the face's frame); "-" reads stdin
   std::optional<std::string> face_params;
-  std::optional<int> grid;            ///< N x N samples over the domain bounds
+  std::optional<int> grid;  ///< N x N samples over the domain bounds
 };
 int run_eval(const EvalOptions& o);
 
@@ -65,7 +65,7 @@ struct FitCliOptions {
   bool free_boundary = false;  ///< fit the sides with the rest (no held sides, no mesh outline)
   bool hold_boundary = false;  ///< point targets with a base: hold the base's sides
   int max_rounds = 200;
-  std::optional<double> draft;  ///< compare displaced volumes at this draft
+  std::optional<double> draft;     ///< compare displaced volumes at this draft
   std::string base, base_surface;  ///< mesh targets: the surface that parameterizes the points
   std::string units = "m";         ///< mesh targets: their length unit
 };
@@ -74,7 +74,7 @@ int run_fit(const FitCliOptions& o);
 struct OffsetsCliOptions {
   std::vector<std::string> files;
   std::string output;
-  double tolerance = 0;  ///< per station fit
+  double tolerance = 0;    ///< per station fit
   double approximate = 0;  ///< > 0: the approximate (C2) loft, every point within this
   /// Of the station curves: a little keeps a curve from looping past its data near a sharp end
   /// (the Series 60 stem: a control point 0.43 below the keel without it).

@@ -3,6 +3,8 @@
 // knots) and a Cox-de Boor recursion carried out on exact Taylor polynomials (any knots, so also
 // repeated ones). Derivatives come out of those references exactly, not by finite differences.
 
+#include "loftsman/basis/bspline.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,8 +12,6 @@
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include "loftsman/basis/bspline.h"
 
 namespace loftsman {
 namespace {
@@ -45,8 +45,8 @@ Poly add(const Poly& a, const Poly& b) {
 Jet1 cox_de_boor(const Knots& k, double x0, Side side) {
   Poly n[4][4];
   for (int i = 0; i < 4; ++i) {
-    const bool in = side == Side::kAbove ? (k[i] <= x0 && x0 < k[i + 1])
-                                         : (k[i] < x0 && x0 <= k[i + 1]);
+    const bool in =
+        side == Side::kAbove ? (k[i] <= x0 && x0 < k[i + 1]) : (k[i] < x0 && x0 <= k[i + 1]);
     n[0][i].c[0] = in ? 1.0 : 0.0;
   }
   for (int p = 1; p <= 3; ++p) {
@@ -90,11 +90,14 @@ Jet1 uniform_reference(double x, Side side) {
   if (side == Side::kBelow && x == std::floor(x)) piece -= 1;
   if (piece < 0 || piece > 3) return {};
   switch (piece) {
-    case 0: return {x * x * x / 6, x * x / 2, x};
-    case 1: return {(-3 * x * x * x + 12 * x * x - 12 * x + 4) / 6, (-9 * x * x + 24 * x - 12) / 6,
-                    (-18 * x + 24) / 6};
-    case 2: return {(3 * x * x * x - 24 * x * x + 60 * x - 44) / 6, (9 * x * x - 48 * x + 60) / 6,
-                    (18 * x - 48) / 6};
+    case 0:
+      return {x * x * x / 6, x * x / 2, x};
+    case 1:
+      return {(-3 * x * x * x + 12 * x * x - 12 * x + 4) / 6, (-9 * x * x + 24 * x - 12) / 6,
+              (-18 * x + 24) / 6};
+    case 2:
+      return {(3 * x * x * x - 24 * x * x + 60 * x - 44) / 6, (9 * x * x - 48 * x + 60) / 6,
+              (18 * x - 48) / 6};
     default: {
       const double u = 4 - x;
       return {u * u * u / 6, -u * u / 2, u};
@@ -217,8 +220,8 @@ TEST(CubicBasis, RepeatedKnotsMatchCoxDeBoorReference) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const Knots& k : repeated_knot_vectors(rng)) {
-    SCOPED_TRACE(testing::Message() << "knots " << k[0] << " " << k[1] << " " << k[2] << " "
-                                    << k[3] << " " << k[4]);
+    SCOPED_TRACE(testing::Message()
+                 << "knots " << k[0] << " " << k[1] << " " << k[2] << " " << k[3] << " " << k[4]);
     const double w = k[4] - k[0];
     // The smallest positive span sets the derivative scale.
     double h = w;
@@ -311,7 +314,8 @@ TEST(CubicBasis, DegenerateKnotVectorIsZero) {
 TEST(CubicBasis, FunctionsOfAKnotVectorSumToOne) {
   // Partition of unity of the B-splines of one knot vector on [t_3, t_{n}], with zero derivative
   // sums; a knot vector with clamped ends, a double and a triple interior knot.
-  const std::vector<double> t{0, 0, 0, 0, 0.4, 1.1, 1.1, 2.0, 2.3, 2.3, 2.3, 3.0, 3.7, 3.7, 3.7, 3.7};
+  const std::vector<double> t{0,   0,   0,   0,   0.4, 1.1, 1.1, 2.0,
+                              2.3, 2.3, 2.3, 3.0, 3.7, 3.7, 3.7, 3.7};
   const int n = static_cast<int>(t.size()) - 4;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

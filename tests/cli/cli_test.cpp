@@ -29,7 +29,6 @@ namespace {
 
 using namespace loftsman::testing;
 
-
 // -- help and usage -------------------------------------------------------------------------------
 
 TEST_F(Cli, HelpOnToolAndEverySubcommand) {
@@ -386,12 +385,15 @@ TEST_F(Cli, ExportWritesEveryFormat) {
 
 TEST_F(Cli, ExportTessellationHonoursTheTolerance) {
   const std::string model = demo_file();
-  const Result coarse = run("export " + quote(model) + " -o " + quote(path("c.obj")) + " --tolerance 0.05");
-  const Result fine = run("export " + quote(model) + " -o " + quote(path("f.obj")) + " --tolerance 0.0005");
+  const Result coarse =
+      run("export " + quote(model) + " -o " + quote(path("c.obj")) + " --tolerance 0.05");
+  const Result fine =
+      run("export " + quote(model) + " -o " + quote(path("f.obj")) + " --tolerance 0.0005");
   ASSERT_EQ(coarse.code, 0) << coarse.err;
   ASSERT_EQ(fine.code, 0) << fine.err;
   EXPECT_GT(fs::file_size(path("f.obj")), 4 * fs::file_size(path("c.obj")));
-  expect_one_line_error(run("export " + quote(model) + " -o " + quote(path("c.obj")) + " --tolerance -1"), model);
+  expect_one_line_error(
+      run("export " + quote(model) + " -o " + quote(path("c.obj")) + " --tolerance -1"), model);
 }
 
 TEST_F(Cli, ExportRefusesBadRequests) {
@@ -399,8 +401,10 @@ TEST_F(Cli, ExportRefusesBadRequests) {
   const Result r = run("export " + quote(model) + " -o " + quote(path("hull.xyz")));
   expect_one_line_error(r, path("hull.xyz"));
   EXPECT_NE(r.err.find(".igs"), std::string::npos) << r.err;
-  expect_one_line_error(run("export " + quote(invalid_file()) + " -o " + quote(path("bad.igs"))), path("invalid.tspline.json"));
-  expect_one_line_error(run("export " + quote(model) + " -o " + quote(path("a.igs")) + " --surface nope"), model);
+  expect_one_line_error(run("export " + quote(invalid_file()) + " -o " + quote(path("bad.igs"))),
+                        path("invalid.tspline.json"));
+  expect_one_line_error(
+      run("export " + quote(model) + " -o " + quote(path("a.igs")) + " --surface nope"), model);
   EXPECT_EQ(run("export " + quote(model)).code, 2);  // -o is required
 }
 
@@ -436,9 +440,11 @@ TEST_F(Cli, ImportReadsTheSeries60Hull) {
   EXPECT_EQ(j["surfaces"][0]["nurbs_control_points"], 972);
   EXPECT_EQ(j["surfaces"][0]["nurbs_patches"], 1);
   EXPECT_GT(j["surfaces"][0]["bezier_elements"].get<int>(), 600);
-  expect_one_line_error(run("import " + quote(path("missing.igs")) + " -o " + quote(out)), path("missing.igs"));
+  expect_one_line_error(run("import " + quote(path("missing.igs")) + " -o " + quote(out)),
+                        path("missing.igs"));
   spit(path("junk.step"), "not a step file\n");
-  expect_one_line_error(run("import " + quote(path("junk.step")) + " -o " + quote(out)), path("junk.step"));
+  expect_one_line_error(run("import " + quote(path("junk.step")) + " -o " + quote(out)),
+                        path("junk.step"));
 }
 
 TEST_F(Cli, InfoReportsBezierElementsAndTheNurbsConversion) {
@@ -457,7 +463,8 @@ TEST_F(Cli, InfoReportsBezierElementsAndTheNurbsConversion) {
 TEST_F(Cli, DemoAlsoWritesIgesStepAndGlb) {
   const Result r = run("demo -o " + quote(path("out")));
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"demo_hull.tspline.json", "demo_hull.igs", "demo_hull.step", "demo_hull.glb"})
+  for (const char* f :
+       {"demo_hull.tspline.json", "demo_hull.igs", "demo_hull.step", "demo_hull.glb"})
     EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
 }
 

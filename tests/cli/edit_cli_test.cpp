@@ -275,31 +275,36 @@ TEST_F(Cli, ControlPointEconomyOnTheS60Nurbs) {
   // surface whole rows; a partial chine costs 10 against 36. The printed counts are the ones the
   // exact conversion gives.
   const std::string model = path("s60.tspline.json");
-  ASSERT_EQ(run("import " + quote(std::string(LOFTSMAN_SHARED_DATA) + "/nurbs/s60.igs") + " -o " + quote(model)).code, 0);
+  ASSERT_EQ(run("import " + quote(std::string(LOFTSMAN_SHARED_DATA) + "/nurbs/s60.igs") + " -o " +
+                quote(model))
+                .code,
+            0);
   const Model m = read_model(model);
   const TSpline face = m.surface("face_1").surface;
   ASSERT_EQ(face.n_control_points(), 972u);
   ASSERT_EQ(nurbs_points(face), 972u);
   const std::string refined = path("s60-refined.tspline.json");
-  const Result r = run("refine " + quote(model) + " --surface face_1 --face 0.5 0.5 -o " + quote(refined));
+  const Result r =
+      run("refine " + quote(model) + " --surface face_1 --face 0.5 0.5 -o " + quote(refined));
   ASSERT_EQ(r.code, 0) << r.err;
   const TSpline after = read_model(refined).surface("face_1").surface;
   const std::size_t t_added = after.n_control_points() - 972, n_added = nurbs_points(after) - 972;
   std::printf("s60 face_1, a point inside a face: T-spline +%zu, NURBS +%zu\n", t_added, n_added);
   EXPECT_EQ(t_added, 5u);
   EXPECT_GT(n_added, 10 * t_added);
-  EXPECT_NE(r.out.find("control points 972 -> " + std::to_string(after.n_control_points()) + " (as NURBS: " +
-                       std::to_string(nurbs_points(after)) + ","),
+  EXPECT_NE(r.out.find("control points 972 -> " + std::to_string(after.n_control_points()) +
+                       " (as NURBS: " + std::to_string(nurbs_points(after)) + ","),
             std::string::npos)
       << r.out;
   std::string chain;
   for (int i = 5; i <= 9; ++i) chain += " " + std::to_string(i + 18 * 20);
   const std::string creased = path("s60-chine.tspline.json");
-  const Result c = run("crease " + quote(model) + " --surface face_1 --vertices" + chain + " -o " + quote(creased));
+  const Result c = run("crease " + quote(model) + " --surface face_1 --vertices" + chain + " -o " +
+                       quote(creased));
   ASSERT_EQ(c.code, 0) << c.err;
   const TSpline chine = read_model(creased).surface("face_1").surface;
-  std::printf("s60 face_1, a partial chine: T-spline +%zu, NURBS +%zu\n", chine.n_control_points() - 972,
-              nurbs_points(chine) - 972);
+  std::printf("s60 face_1, a partial chine: T-spline +%zu, NURBS +%zu\n",
+              chine.n_control_points() - 972, nurbs_points(chine) - 972);
   EXPECT_LT(chine.n_control_points() - 972, nurbs_points(chine) - 972);
 }
 

@@ -18,14 +18,13 @@
 namespace loftsman {
 namespace {
 
-
-
 TSpline make_tspline(const IndexLines& lines, unsigned seed, bool rational) {
   FaceList fl = face_list_from_index_lines(lines);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2), lift(-1.0, 1.0), weight(0.5, 2.0);
   for (Point3& p : fl.points)
-    p = {3.0 + p.x + jitter(rng), 1.0 + 1.2 * p.y + jitter(rng), 0.6 * std::cos(p.x + p.y) + 0.5 * lift(rng)};
+    p = {3.0 + p.x + jitter(rng), 1.0 + 1.2 * p.y + jitter(rng),
+         0.6 * std::cos(p.x + p.y) + 0.5 * lift(rng)};
   if (rational) {
     fl.weights.clear();
     for (std::size_t i = 0; i < fl.points.size(); ++i) fl.weights.push_back(weight(rng));
@@ -44,7 +43,9 @@ struct CrossCase {
   double delta = 0.25;  // distance to probe one-sided third derivatives (inside the next spans)
 };
 
-std::ostream& operator<<(std::ostream& os, const CrossCase& c) { return os << c.name; }
+std::ostream& operator<<(std::ostream& os, const CrossCase& c) {
+  return os << c.name;
+}
 
 std::vector<CrossCase> cases() {
   const std::vector<double> simple{0, 0, 1, 2, 3, 4, 4}, twice{0, 0, 1, 2, 2, 3, 4, 4},
@@ -60,8 +61,10 @@ std::vector<CrossCase> cases() {
   v.push_back({"SimpleKnotNextToBoundary", full_grid_lines(simple, other), true, 1, 0, 3, 1});
   // The partial line itself and its face extensions below and above it.
   v.push_back({"PartialLine", testing::partial_line_mesh(), true, 2.5, 1, 3, 1, 0.2});
-  v.push_back({"FaceExtensionBelowTJunction", testing::partial_line_mesh(), true, 2.5, 0, 1, 1, 0.2});
-  v.push_back({"FaceExtensionAboveTJunction", testing::partial_line_mesh(), true, 2.5, 3, 4, 1, 0.2});
+  v.push_back(
+      {"FaceExtensionBelowTJunction", testing::partial_line_mesh(), true, 2.5, 0, 1, 1, 0.2});
+  v.push_back(
+      {"FaceExtensionAboveTJunction", testing::partial_line_mesh(), true, 2.5, 3, 4, 1, 0.2});
   // The t-line a T-junction sits on, next to the stem.
   v.push_back({"TLineThroughTJunction", testing::partial_line_mesh(), false, 3, 2, 3, 1, 0.2});
   return v;

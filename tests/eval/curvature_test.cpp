@@ -31,10 +31,14 @@ struct Poly2 {
 // Elementary symmetric polynomial e_k of three values.
 double elementary(const std::array<double, 3>& u, int k) {
   switch (k) {
-    case 0: return 1;
-    case 1: return u[0] + u[1] + u[2];
-    case 2: return u[0] * u[1] + u[0] * u[2] + u[1] * u[2];
-    default: return u[0] * u[1] * u[2];
+    case 0:
+      return 1;
+    case 1:
+      return u[0] + u[1] + u[2];
+    case 2:
+      return u[0] * u[1] + u[0] * u[2] + u[1] * u[2];
+    default:
+      return u[0] * u[1] * u[2];
   }
 }
 
@@ -49,9 +53,10 @@ double blossom(const Poly2& p, const std::array<double, 3>& u, const std::array<
   return r;
 }
 
-// The Bezier patch of (x, y, z)(s, t) on [s0, s1] x [t0, t1]: b_ij = F(s0^(3-i) s1^i; t0^(3-j) t1^j).
-TensorGrid bezier_patch(const Poly2& x, const Poly2& y, const Poly2& z, double s0, double s1, double t0,
-                        double t1, double weight = 0) {
+// The Bezier patch of (x, y, z)(s, t) on [s0, s1] x [t0, t1]: b_ij = F(s0^(3-i) s1^i; t0^(3-j)
+// t1^j).
+TensorGrid bezier_patch(const Poly2& x, const Poly2& y, const Poly2& z, double s0, double s1,
+                        double t0, double t1, double weight = 0) {
   TensorGrid g;
   g.nu = g.nv = 4;
   g.u_knots = {s0, s0, s0, s0, s1, s1, s1, s1};
@@ -77,7 +82,9 @@ struct Quadric {
   double weight = 0;  // > 0: the same surface written as a rational patch with equal weights
 };
 
-std::ostream& operator<<(std::ostream& os, const Quadric& q) { return os << q.name; }
+std::ostream& operator<<(std::ostream& os, const Quadric& q) {
+  return os << q.name;
+}
 
 struct Monge {
   Vec3 p, ds, dt, dss, dst, dtt;
@@ -87,8 +94,8 @@ struct Monge {
 
 // Closed forms. With p = f_x, q = f_y and r, m, n the second derivatives of f:
 // K = (r n - m^2) / (1 + p^2 + q^2)^2,
-// H = ((1 + q^2) r - 2 p q m + (1 + p^2) n) / (2 (1 + p^2 + q^2)^(3/2))  for the normal (-p, -q, 1);
-// a parameterisation with kx ky < 0 has the opposite normal, H changes sign, K does not.
+// H = ((1 + q^2) r - 2 p q m + (1 + p^2) n) / (2 (1 + p^2 + q^2)^(3/2))  for the normal (-p, -q,
+// 1); a parameterisation with kx ky < 0 has the opposite normal, H changes sign, K does not.
 Monge closed_form(const Quadric& f, double s, double t) {
   const double x = f.x0 + f.kx * s, y = f.y0 + f.ky * t;
   const double p = 2 * f.a * x + f.c * y, q = 2 * f.b * y + f.c * x;
@@ -108,7 +115,8 @@ Monge closed_form(const Quadric& f, double s, double t) {
   // The principal curvatures are the eigenvalues of the shape operator; computed here from its
   // matrix in the (x, y) chart (II I^-1), not from H and K, to stay accurate near umbilics.
   const double E = 1 + p * p, F = p * q, G = 1 + q * q;
-  const double L = sign * r / std::sqrt(g), M = sign * m / std::sqrt(g), N = sign * n / std::sqrt(g);
+  const double L = sign * r / std::sqrt(g), M = sign * m / std::sqrt(g),
+               N = sign * n / std::sqrt(g);
   const double det = E * G - F * F;
   // W = I^-1 II
   const double w11 = (G * L - F * M) / det, w12 = (G * M - F * N) / det;
@@ -152,7 +160,8 @@ TEST_P(QuadricPatch, MatchesClosedForms) {
   const DirectEvaluator ev(ts);
   std::vector<Param> params;
   for (int i = 0; i <= 10; ++i)
-    for (int j = 0; j <= 10; ++j) params.push_back({kS0 + (kS1 - kS0) * i / 10, kT0 + (kT1 - kT0) * j / 10});
+    for (int j = 0; j <= 10; ++j)
+      params.push_back({kS0 + (kS1 - kS0) * i / 10, kT0 + (kT1 - kT0) * j / 10});
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> us(kS0, kS1), ut(kT0, kT1);
   for (int i = 0; i < 300; ++i) params.push_back({us(rng), ut(rng)});
@@ -194,16 +203,17 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(Quadric{"Elliptic", 0.5, 0.8, 0.1, 0, 1.0, 0, 1.0},
                     Quadric{"Hyperbolic", 0.7, -0.4, 0.3, 0.2, 1.3, -0.1, 0.8},
                     Quadric{"Cylinder", 0.6, 0.0, 0.0, 0, 1.0, 0, 1.0},  // K = 0 exactly
-                    Quadric{"Umbilic", 0.5, 0.5, 0.0, 0, 1.0, 0, 1.0},   // sphere-like at the origin
+                    Quadric{"Umbilic", 0.5, 0.5, 0.0, 0, 1.0, 0, 1.0},  // sphere-like at the origin
                     Quadric{"FlippedNormal", 0.5, 0.8, 0.1, 0.3, -1.1, 0, 0.9},
                     Quadric{"RationalEqualWeights", 0.7, -0.4, 0.3, 0.2, 1.3, -0.1, 0.8, 2.5}),
     [](const testing::TestParamInfo<Quadric>& i) { return i.param.name; });
 
 bool all_finite(const SurfacePoint& sp) {
-  const double v[] = {sp.p.x,   sp.p.y,   sp.p.z,   sp.ds.x,     sp.ds.y,     sp.ds.z,     sp.dt.x,
-                      sp.dt.y,  sp.dt.z,  sp.dss.x, sp.dss.y,    sp.dss.z,    sp.dst.x,    sp.dst.y,
-                      sp.dst.z, sp.dtt.x, sp.dtt.y, sp.dtt.z,    sp.normal.x, sp.normal.y, sp.normal.z,
-                      sp.k1,    sp.k2,    sp.mean,  sp.gaussian};
+  const double v[] = {sp.p.x,      sp.p.y,   sp.p.z,   sp.ds.x,     sp.ds.y,
+                      sp.ds.z,     sp.dt.x,  sp.dt.y,  sp.dt.z,     sp.dss.x,
+                      sp.dss.y,    sp.dss.z, sp.dst.x, sp.dst.y,    sp.dst.z,
+                      sp.dtt.x,    sp.dtt.y, sp.dtt.z, sp.normal.x, sp.normal.y,
+                      sp.normal.z, sp.k1,    sp.k2,    sp.mean,     sp.gaussian};
   return std::all_of(std::begin(v), std::end(v), [](double x) { return std::isfinite(x); });
 }
 
@@ -280,7 +290,8 @@ TEST(SingularPoints, BlossomReproducesThePolynomial) {
   z.c[1][2] = -1.2;
   z.c[3][1] = 0.7;
   z.c[2][3] = 0.25;
-  const TSpline ts = tspline_from_tensor_grid(bezier_patch(linear(0, 1, 0), linear(0, 0, 1), z, -1, 2, 0.5, 1.5));
+  const TSpline ts =
+      tspline_from_tensor_grid(bezier_patch(linear(0, 1, 0), linear(0, 0, 1), z, -1, 2, 0.5, 1.5));
   const DirectEvaluator ev(ts);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> us(-1, 2), ut(0.5, 1.5);

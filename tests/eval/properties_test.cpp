@@ -25,8 +25,6 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // -- meshes ------------------------------------------------------------------------------------
 
-
-
 // T-junctions in both directions, analysis-suitable (no horizontal extension meets a vertical
 // one): a partial s-line at s = 7 for t in [1, 2], and the t-line t = 5 interrupted between
 // s = 2 and s = 4. The rays of those two T-junctions cross the face between them and stop at the
@@ -53,15 +51,19 @@ struct MeshCase {
 
 std::vector<MeshCase> mesh_cases() {
   return {
-      {"TensorGrid", full_grid_lines({0, 0, 0.7, 1.5, 2.1, 3.4, 4.0, 4.0}, {-1, -1, 0.2, 1.1, 2.5, 2.5}), 0},
+      {"TensorGrid",
+       full_grid_lines({0, 0, 0.7, 1.5, 2.1, 3.4, 4.0, 4.0}, {-1, -1, 0.2, 1.1, 2.5, 2.5}), 0},
       {"TensorGridDoubleKnot", full_grid_lines({0, 0, 1, 2, 2, 3, 4, 4}, {0, 0, 1, 2, 3, 3}), 0},
-      {"TensorGridTripleKnot", full_grid_lines({0, 0, 1, 2, 3, 4, 4}, {0, 0, 1, 2, 2, 2, 3, 4, 4}), 0},
+      {"TensorGridTripleKnot", full_grid_lines({0, 0, 1, 2, 3, 4, 4}, {0, 0, 1, 2, 2, 2, 3, 4, 4}),
+       0},
       {"PartialLine", testing::partial_line_mesh(), 2},
       {"TwoDirections", two_direction_mesh(), 4},
   };
 }
 
-std::ostream& operator<<(std::ostream& os, const MeshCase& c) { return os << c.name; }
+std::ostream& operator<<(std::ostream& os, const MeshCase& c) {
+  return os << c.name;
+}
 
 // The T-spline of the index lines with generic geometry: every control point moved off its knot
 // position and lifted, and optionally random weights in [0.5, 2].
@@ -102,7 +104,8 @@ double min_span(const std::vector<double>& v) {
 // Random points strictly inside the knot cells (every knot of every blending function is an index
 // line value, so these are away from all knot lines, including face extensions), `margin` being
 // the fraction of the cell kept clear on each side.
-std::vector<Param> cell_interior_params(const IndexLines& l, int per_cell, double margin, unsigned seed) {
+std::vector<Param> cell_interior_params(const IndexLines& l, int per_cell, double margin,
+                                        unsigned seed) {
   const std::vector<double> s = distinct(l.s_knots), t = distinct(l.t_knots);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(margin, 1.0 - margin);
@@ -137,14 +140,17 @@ std::vector<Param> all_params(const IndexLines& l, unsigned seed) {
 }
 
 bool has_side(const Param& p, const EvalOptions& o, const ParamBox& b) {
-  return !(o.s_side == Approach::kFromBelow && p.s == b.s0) && !(o.s_side == Approach::kFromAbove && p.s == b.s1) &&
-         !(o.t_side == Approach::kFromBelow && p.t == b.t0) && !(o.t_side == Approach::kFromAbove && p.t == b.t1);
+  return !(o.s_side == Approach::kFromBelow && p.s == b.s0) &&
+         !(o.s_side == Approach::kFromAbove && p.s == b.s1) &&
+         !(o.t_side == Approach::kFromBelow && p.t == b.t0) &&
+         !(o.t_side == Approach::kFromAbove && p.t == b.t1);
 }
 
 std::vector<EvalOptions> all_sides() {
   std::vector<EvalOptions> o;
   for (Approach a : {Approach::kAuto, Approach::kFromBelow, Approach::kFromAbove})
-    for (Approach b : {Approach::kAuto, Approach::kFromBelow, Approach::kFromAbove}) o.push_back({a, b});
+    for (Approach b : {Approach::kAuto, Approach::kFromBelow, Approach::kFromAbove})
+      o.push_back({a, b});
   return o;
 }
 
@@ -153,10 +159,12 @@ class Properties : public ::testing::TestWithParam<MeshCase> {};
 TEST_P(Properties, MeshIsTheOneDescribed) {
   const TSpline ts = make_tspline(GetParam().lines, 1, false);
   int tj = 0;
-  for (std::size_t v = 0; v < ts.mesh().n_vertices(); ++v) tj += ts.mesh().is_t_junction(VertexId(v)) ? 1 : 0;
+  for (std::size_t v = 0; v < ts.mesh().n_vertices(); ++v)
+    tj += ts.mesh().is_t_junction(VertexId(v)) ? 1 : 0;
   EXPECT_EQ(tj, GetParam().t_junctions);
   const DirectEvaluator ev(ts);
-  const std::vector<double> s = distinct(GetParam().lines.s_knots), t = distinct(GetParam().lines.t_knots);
+  const std::vector<double> s = distinct(GetParam().lines.s_knots),
+                            t = distinct(GetParam().lines.t_knots);
   EXPECT_EQ(ev.bounds().s0, s.front());
   EXPECT_EQ(ev.bounds().s1, s.back());
   EXPECT_EQ(ev.bounds().t0, t.front());
@@ -226,7 +234,8 @@ struct Affine {
   double a[3][3];
   Vec3 b;
   Vec3 linear(const Vec3& v) const {
-    return {a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z, a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z,
+    return {a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z,
+            a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z,
             a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z};
   }
   Point3 operator()(const Point3& p) const { return Point3() + linear(p.as_vec()) + b; }
@@ -255,7 +264,8 @@ TEST_P(Properties, AffineInvariance) {
     const TSpline ts = make_tspline(l, 6, rational);
     const Affine f = random_affine(7);
     TSpline moved = ts;
-    for (std::size_t v = 0; v < ts.n_control_points(); ++v) moved.set_point(VertexId(v), f(ts.point(VertexId(v))));
+    for (std::size_t v = 0; v < ts.n_control_points(); ++v)
+      moved.set_point(VertexId(v), f(ts.point(VertexId(v))));
     const DirectEvaluator ev(ts), ev_moved(moved);
     const double size = model_size(moved);
     const std::vector<Param> params = all_params(l, 8);
@@ -305,7 +315,8 @@ TEST_P(Properties, DerivativesMatchCentralFiniteDifferences) {
   const ParamBox b = ev.bounds();
   const double hs = 1e-5 * b.width(), ht = 1e-5 * b.height();
   const double size = model_size(ts);
-  // Rounding of a first derivative scales like size / span (sums of P_A B_A'), of a point like size.
+  // Rounding of a first derivative scales like size / span (sums of P_A B_A'), of a point like
+  // size.
   const double S0 = size, S1 = size / std::min(min_span(l.s_knots), min_span(l.t_knots));
   // The stencils (up to 2h ~ 2e-5 of the domain) stay inside the cells with this margin.
   const std::vector<Param> params = cell_interior_params(l, 4, 0.1, 10);
@@ -333,13 +344,18 @@ TEST_P(Properties, DerivativesMatchCentralFiniteDifferences) {
   }
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-bool same_bits(const Vec3& a, const Vec3& b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
 bool same_bits(const SurfacePoint& a, const SurfacePoint& b) {
   return same_bits(a.p.as_vec(), b.p.as_vec()) && same_bits(a.ds, b.ds) && same_bits(a.dt, b.dt) &&
          same_bits(a.dss, b.dss) && same_bits(a.dst, b.dst) && same_bits(a.dtt, b.dtt) &&
-         same_bits(a.normal.as_vec(), b.normal.as_vec()) && same_bits(a.k1, b.k1) && same_bits(a.k2, b.k2) &&
-         same_bits(a.gaussian, b.gaussian) && same_bits(a.mean, b.mean) && a.regular == b.regular;
+         same_bits(a.normal.as_vec(), b.normal.as_vec()) && same_bits(a.k1, b.k1) &&
+         same_bits(a.k2, b.k2) && same_bits(a.gaussian, b.gaussian) && same_bits(a.mean, b.mean) &&
+         a.regular == b.regular;
 }
 
 TEST_P(Properties, BatchedEvaluationEqualsSingleBitForBit) {

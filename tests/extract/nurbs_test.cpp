@@ -40,7 +40,8 @@ TEST(ToNurbs, EqualsTheTSplineOnRandomTMeshes) {
     const TSpline nurbs = tspline_from_tensor_grid(g);
     DirectEvaluator a(*ts), b(nurbs);
     const double size = testing::max_coordinate(*ts);
-    std::uniform_real_distribution<double> us(np.domain.s0, np.domain.s1), ut(np.domain.t0, np.domain.t1);
+    std::uniform_real_distribution<double> us(np.domain.s0, np.domain.s1),
+        ut(np.domain.t0, np.domain.t1);
     for (int k = 0; k < 400; ++k) {
       const Param p{us(rng), ut(rng)};
       EXPECT_LE(distance(a.point(p), b.point(p)), 1e-12 * size);
@@ -96,7 +97,8 @@ TEST(ToNurbs, LShapedDomainNeedsTwoExactPatches) {
     area += np.domain.width() * np.domain.height();
     TensorGrid g{np.nu, np.nv, np.points, np.weights, np.u_knots, np.v_knots};
     DirectEvaluator nurbs(tspline_from_tensor_grid(g));
-    std::uniform_real_distribution<double> us(np.domain.s0, np.domain.s1), ut(np.domain.t0, np.domain.t1);
+    std::uniform_real_distribution<double> us(np.domain.s0, np.domain.s1),
+        ut(np.domain.t0, np.domain.t1);
     for (int k = 0; k < 300; ++k) {
       const Param p{us(rng), ut(rng)};
       EXPECT_LE(distance(direct.point(p), nurbs.point(p)), 1e-12 * 4);

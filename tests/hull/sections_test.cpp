@@ -234,8 +234,9 @@ TEST(Sections, BranchesContinueAcrossElementSides) {
     const ParamBox dom = bm.bounds();
     const double size = testing::max_coordinate(*ts);
     int crossings = 0;
-    for (const SectionOptions& o : {SectionOptions{.max_step = size / 300, .max_cells_per_patch = 7},
-                                    SectionOptions{.max_step = size / 40, .max_cells_per_patch = 3}})
+    for (const SectionOptions& o :
+         {SectionOptions{.max_step = size / 300, .max_cells_per_patch = 7},
+          SectionOptions{.max_step = size / 40, .max_cells_per_patch = 3}})
       for (const Plane& pl : {plane_x(0.9), Plane{{0.5, 0.3, -1.0}, -0.2}, plane_z(0.25)}) {
         const auto br = plane_section(bm, pl, o);
         expect_exact(*ts, bm, pl, br);
@@ -246,8 +247,7 @@ TEST(Sections, BranchesContinueAcrossElementSides) {
           for (const SectionPoint* sp : {&b.points.front(), &b.points.back()}) {
             const Param st = bm.chart_param(sp->at);
             EXPECT_TRUE(st.s == dom.s0 || st.s == dom.s1 || st.t == dom.t0 || st.t == dom.t1)
-                << "case " << c << ": a branch ends inside the domain at " << st.s << " "
-                << st.t;
+                << "case " << c << ": a branch ends inside the domain at " << st.s << " " << st.t;
           }
         }
       }

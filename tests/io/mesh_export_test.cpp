@@ -68,10 +68,12 @@ TEST_F(MeshExport, ObjReadsBackExactly) {
     }
   }
   ASSERT_EQ(v.size(), mesh().positions.size());
-  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], mesh().positions[i]);  // 17 digits: exact
+  for (std::size_t i = 0; i < v.size(); ++i)
+    EXPECT_EQ(v[i], mesh().positions[i]);  // 17 digits: exact
   ASSERT_EQ(f.size(), mesh().triangles.size());
   for (std::size_t i = 0; i < f.size(); ++i)
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(static_cast<std::uint32_t>(f[i][k]), mesh().triangles[i][k]);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(static_cast<std::uint32_t>(f[i][k]), mesh().triangles[i][k]);
 }
 
 TEST_F(MeshExport, BinaryStlReadsBack) {
@@ -103,7 +105,8 @@ TEST_F(MeshExport, PlyCarriesCurvature) {
   const std::size_t end = s.find("end_header\n");
   ASSERT_NE(end, std::string::npos);
   const std::string header = s.substr(0, end);
-  EXPECT_NE(header.find("element vertex " + std::to_string(mesh().positions.size())), std::string::npos);
+  EXPECT_NE(header.find("element vertex " + std::to_string(mesh().positions.size())),
+            std::string::npos);
   EXPECT_NE(header.find("property float k1"), std::string::npos);
   EXPECT_NE(header.find("property float gaussian_curvature"), std::string::npos);
   std::size_t at = end + 11;
@@ -142,18 +145,19 @@ TEST_F(MeshExport, GlbIsMetresYUpAndValid) {
   EXPECT_EQ(j["asset"]["version"], "2.0");
   const auto& pos = j["accessors"][0];
   ASSERT_EQ(pos["count"], mesh().positions.size());
-  const std::size_t off = bin + j["bufferViews"][pos["bufferView"].get<int>()]["byteOffset"].get<std::size_t>();
+  const std::size_t off =
+      bin + j["bufferViews"][pos["bufferView"].get<int>()]["byteOffset"].get<std::size_t>();
   std::size_t p = off;
   for (const Point3& q : mesh().positions) {
     EXPECT_EQ(get<float>(s, p), static_cast<float>(q.x * 0.001));
-    EXPECT_EQ(get<float>(s, p), static_cast<float>(q.z * 0.001));   // z up becomes y up
+    EXPECT_EQ(get<float>(s, p), static_cast<float>(q.z * 0.001));  // z up becomes y up
     EXPECT_EQ(get<float>(s, p), static_cast<float>(-q.y * 0.001));
   }
   const std::filesystem::path validator = std::filesystem::path(LOFTSMAN_SOURCE_DIR) / "tools/gltf";
   if (!std::filesystem::exists(validator / "node_modules/gltf-validator"))
     GTEST_SKIP() << "Khronos glTF validator not installed (make deps installs it with npm)";
-  const std::string cmd = "node " + (validator / "validate.mjs").string() + " " + path.string() + " > " +
-                          (dir_ / "report.txt").string() + " 2>&1";
+  const std::string cmd = "node " + (validator / "validate.mjs").string() + " " + path.string() +
+                          " > " + (dir_ / "report.txt").string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << read_file(dir_ / "report.txt");
 }

@@ -3,6 +3,7 @@
 // (its own readers, its own free-edge analysis), for the io_occt tests.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <BRepTools.hxx>
 #include <BRep_Tool.hxx>
@@ -21,8 +22,6 @@
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Face.hxx>
 #include <TopoDS_Shape.hxx>
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <limits>
@@ -38,7 +37,8 @@ namespace loftsman::testing {
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& name)
-      : path_(std::filesystem::path(LOFTSMAN_BINARY_DIR) / "test_io_occt" / (name + "." + std::to_string(::getpid()))) {
+      : path_(std::filesystem::path(LOFTSMAN_BINARY_DIR) / "test_io_occt" /
+              (name + "." + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -88,7 +88,8 @@ inline ReadBack read_back(const std::filesystem::path& p, const char* session_un
     r.shape = reader.OneShape();
   }
   Interface_Static::SetCVal("xstep.cascade.unit", "MM");
-  for (TopExp_Explorer ex(r.shape, TopAbs_FACE); ex.More(); ex.Next()) r.faces.push_back(TopoDS::Face(ex.Current()));
+  for (TopExp_Explorer ex(r.shape, TopAbs_FACE); ex.More(); ex.Next())
+    r.faces.push_back(TopoDS::Face(ex.Current()));
   for (TopExp_Explorer ex(r.shape, TopAbs_SHELL); ex.More(); ex.Next()) ++r.shells;
   return r;
 }

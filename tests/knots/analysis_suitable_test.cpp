@@ -16,7 +16,8 @@ VertexId at(const std::vector<std::array<int, 2>>& ij, int i, int j) {
 }
 
 TEST(AnalysisSuitable, TensorGridHasNoExtensions) {
-  const TSpline ts = tspline_from_face_list(face_list_from_index_lines(full_grid_lines({0, 0, 1, 2, 3, 3}, {0, 0, 1, 2, 2})));
+  const TSpline ts = tspline_from_face_list(
+      face_list_from_index_lines(full_grid_lines({0, 0, 1, 2, 3, 3}, {0, 0, 1, 2, 2})));
   EXPECT_TRUE(t_junction_extensions(ts).empty());
   EXPECT_TRUE(check_analysis_suitable(ts).suitable);
 }
@@ -27,7 +28,8 @@ TEST(AnalysisSuitable, PartialLineExtensionsByHand) {
   // (index 6, the clamped boundary); edge extension down to the first, t = 2. The lower one
   // (t = 1) symmetrically [0, 2]. Both are vertical (constant s), so nothing can cross.
   std::vector<std::array<int, 2>> ij;
-  const TSpline ts = tspline_from_face_list(face_list_from_index_lines(testing::partial_line_mesh(), &ij));
+  const TSpline ts =
+      tspline_from_face_list(face_list_from_index_lines(testing::partial_line_mesh(), &ij));
   const auto ext = t_junction_extensions(ts);
   ASSERT_EQ(ext.size(), 2u);
   for (const auto& e : ext) {
@@ -54,8 +56,10 @@ TEST(AnalysisSuitable, CrossingExtensionsAreReported) {
   IndexLines L;
   L.s_knots = {0, 0, 1, 2, 3, 4, 5, 5};
   L.t_knots = L.s_knots;
-  for (int i = 0; i < 8; ++i) L.s_lines.push_back(i == 4 ? IndexLines::Segment{4, 0, 3} : IndexLines::Segment{i, 0, 7});
-  for (int j = 0; j < 8; ++j) L.t_lines.push_back(j == 4 ? IndexLines::Segment{4, 0, 3} : IndexLines::Segment{j, 0, 7});
+  for (int i = 0; i < 8; ++i)
+    L.s_lines.push_back(i == 4 ? IndexLines::Segment{4, 0, 3} : IndexLines::Segment{i, 0, 7});
+  for (int j = 0; j < 8; ++j)
+    L.t_lines.push_back(j == 4 ? IndexLines::Segment{4, 0, 3} : IndexLines::Segment{j, 0, 7});
   std::vector<std::array<int, 2>> ij;
   const TSpline ts = tspline_from_face_list(face_list_from_index_lines(L, &ij));
   ASSERT_TRUE(is_valid(validate(ts)));

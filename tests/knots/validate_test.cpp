@@ -58,11 +58,14 @@ Drawn draw(const IndexLines& l) {
 // A full grid of index lines.
 
 // The same mesh with other knot intervals, points or weights.
-TSpline with(const TSpline& ts, const KnotData& kd) { return TSpline(ts.mesh(), kd, ts.points(), ts.weights()); }
+TSpline with(const TSpline& ts, const KnotData& kd) {
+  return TSpline(ts.mesh(), kd, ts.points(), ts.weights());
+}
 
 std::vector<Violation> of_kind(const std::vector<Violation>& all, ViolationKind k) {
   std::vector<Violation> out;
-  std::copy_if(all.begin(), all.end(), std::back_inserter(out), [&](const Violation& v) { return v.kind == k; });
+  std::copy_if(all.begin(), all.end(), std::back_inserter(out),
+               [&](const Violation& v) { return v.kind == k; });
   return out;
 }
 
@@ -74,9 +77,12 @@ bool mentions_number(const std::string& msg, std::uint32_t n) {
 // edges and faces with their kind ("edge 7", "face 2").
 void expect_names_its_elements(const Violation& v) {
   EXPECT_FALSE(v.message.empty());
-  for (VertexId x : v.vertices) EXPECT_TRUE(mentions_number(v.message, x.idx())) << "vertex " << x << ": " << v.message;
-  for (EdgeId x : v.edges) EXPECT_NE(v.message.find("edge " + std::to_string(x.idx())), std::string::npos) << v.message;
-  for (FaceId x : v.faces) EXPECT_NE(v.message.find("face " + std::to_string(x.idx())), std::string::npos) << v.message;
+  for (VertexId x : v.vertices)
+    EXPECT_TRUE(mentions_number(v.message, x.idx())) << "vertex " << x << ": " << v.message;
+  for (EdgeId x : v.edges)
+    EXPECT_NE(v.message.find("edge " + std::to_string(x.idx())), std::string::npos) << v.message;
+  for (FaceId x : v.faces)
+    EXPECT_NE(v.message.find("face " + std::to_string(x.idx())), std::string::npos) << v.message;
 }
 
 using testing::outer_edges;
@@ -320,7 +326,8 @@ TEST(ValidateRules, ConnectionRuleNamesBothTJunctions) {
   EXPECT_EQ(std::set<VertexId>(cr[0].vertices.begin(), cr[0].vertices.end()),
             (std::set<VertexId>{d.v(1, 1), d.v(1, 2)}));
   ASSERT_EQ(cr[0].faces.size(), 1u);
-  EXPECT_EQ(ts_corners_set(d.ts, cr[0].faces[0]), (std::set<VertexId>{d.v(0, 1), d.v(2, 1), d.v(2, 2), d.v(0, 2)}));
+  EXPECT_EQ(ts_corners_set(d.ts, cr[0].faces[0]),
+            (std::set<VertexId>{d.v(0, 1), d.v(2, 1), d.v(2, 2), d.v(0, 2)}));
   expect_names_its_elements(cr[0]);
   ASSERT_EQ(all.size(), 2u);  // and the warning of the open boundary all round
   expect_open_boundary(all[1], outer_edges(d.ts));
@@ -360,7 +367,8 @@ TEST(ValidateGeometry, NonPositiveOrNonFiniteWeights) {
   const auto all = validate(ts);
   const auto bw = of_kind(all, ViolationKind::kBadWeight);
   EXPECT_EQ(ids(bw, &Violation::vertices),
-            (std::set<std::uint32_t>{d.v(1, 1).idx(), d.v(2, 0).idx(), d.v(0, 2).idx(), d.v(2, 2).idx()}));
+            (std::set<std::uint32_t>{d.v(1, 1).idx(), d.v(2, 0).idx(), d.v(0, 2).idx(),
+                                     d.v(2, 2).idx()}));
   EXPECT_EQ(bw.size(), 4u);
   ASSERT_EQ(all.size(), 5u);  // and the warning of the open boundary all round
   expect_open_boundary(all.back(), outer_edges(d.ts));
@@ -375,7 +383,8 @@ TEST(ValidateGeometry, NonFiniteCoordinates) {
   const TSpline ts(d.ts.mesh(), d.ts.knots(), pts, d.ts.weights());
   const auto all = validate(ts);
   const auto nc = of_kind(all, ViolationKind::kNonFiniteCoordinate);
-  EXPECT_EQ(ids(nc, &Violation::vertices), (std::set<std::uint32_t>{d.v(1, 0).idx(), d.v(2, 1).idx()}));
+  EXPECT_EQ(ids(nc, &Violation::vertices),
+            (std::set<std::uint32_t>{d.v(1, 0).idx(), d.v(2, 1).idx()}));
   EXPECT_EQ(nc.size(), 2u);
   ASSERT_EQ(all.size(), 3u);  // and the warning of the open boundary all round
   expect_open_boundary(all.back(), outer_edges(d.ts));
@@ -383,8 +392,9 @@ TEST(ValidateGeometry, NonFiniteCoordinates) {
   // set_point is a geometry edit: the same check applies after it
   TSpline edited = d.ts;
   edited.set_point(d.v(0, 0), {0, kNaN, 0});
-  EXPECT_EQ(ids(of_kind(validate(edited), ViolationKind::kNonFiniteCoordinate), &Violation::vertices),
-            (std::set<std::uint32_t>{d.v(0, 0).idx()}));
+  EXPECT_EQ(
+      ids(of_kind(validate(edited), ViolationKind::kNonFiniteCoordinate), &Violation::vertices),
+      (std::set<std::uint32_t>{d.v(0, 0).idx()}));
 }
 
 // Two points with one blending function (tests/support/meshes.h): a warning naming both, the
@@ -429,7 +439,8 @@ TEST(ValidateGeometry, DegenerateBlendingFunction) {
   const Drawn e = draw(full_grid_lines({0, 1, 2, 3}, {0, 1, 1, 1}));
   std::set<std::uint32_t> row3;
   for (int i = 0; i < 4; ++i) row3.insert(e.v(i, 3).idx());
-  EXPECT_EQ(ids(of_kind(validate(e.ts), ViolationKind::kDegenerateBlending), &Violation::vertices), row3);
+  EXPECT_EQ(ids(of_kind(validate(e.ts), ViolationKind::kDegenerateBlending), &Violation::vertices),
+            row3);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -439,11 +450,13 @@ FaceList star_list(int n) {
   // n unit-interval quads around vertex 0.
   FaceList fl;
   fl.points.push_back({0, 0, 0});
-  for (int k = 0; k < 2 * n; ++k) fl.points.push_back({std::cos(k * 3.14159 / n), std::sin(k * 3.14159 / n), 0});
+  for (int k = 0; k < 2 * n; ++k)
+    fl.points.push_back({std::cos(k * 3.14159 / n), std::sin(k * 3.14159 / n), 0});
   for (int k = 0; k < n; ++k) {
     const int a = 1 + 2 * k, b = 2 + 2 * k, c = 1 + (2 * k + 2) % (2 * n);
     fl.faces.push_back({{VertexId(0), VertexId(a), VertexId(b), VertexId(c)}, {}});
-    for (auto [x, y] : {std::pair{0, a}, std::pair{a, b}, std::pair{b, c}}) fl.intervals.push_back({VertexId(x), VertexId(y), 1});
+    for (auto [x, y] : {std::pair{0, a}, std::pair{a, b}, std::pair{b, c}})
+      fl.intervals.push_back({VertexId(x), VertexId(y), 1});
   }
   return fl;
 }
@@ -456,16 +469,20 @@ TEST(ValidateTopology, StarPointIsAWarning) {
     EXPECT_EQ(sp[0].severity, Severity::kWarning);
     EXPECT_EQ(sp[0].vertices, std::vector<VertexId>{VertexId(0u)});
     expect_names_its_elements(sp[0]);
-    EXPECT_NE(sp[0].message.find(std::to_string(n)), std::string::npos) << sp[0].message;  // the valence
+    EXPECT_NE(sp[0].message.find(std::to_string(n)), std::string::npos)
+        << sp[0].message;  // the valence
   }
 }
 
 TEST(ValidateTopology, DisconnectedSurface) {
   FaceList fl;
-  fl.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {3, 0, 0}, {4, 0, 0}, {4, 1, 0}, {3, 1, 0}};
+  fl.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+               {3, 0, 0}, {4, 0, 0}, {4, 1, 0}, {3, 1, 0}};
   for (int base : {0, 4}) {
-    fl.faces.push_back({{VertexId(base), VertexId(base + 1), VertexId(base + 2), VertexId(base + 3)}, {}});
-    for (int k = 0; k < 4; ++k) fl.intervals.push_back({VertexId(base + k), VertexId(base + (k + 1) % 4), 1});
+    fl.faces.push_back(
+        {{VertexId(base), VertexId(base + 1), VertexId(base + 2), VertexId(base + 3)}, {}});
+    for (int k = 0; k < 4; ++k)
+      fl.intervals.push_back({VertexId(base + k), VertexId(base + (k + 1) % 4), 1});
   }
   const auto all = validate(tspline_from_face_list(fl));
   const auto dc = of_kind(all, ViolationKind::kDisconnected);
@@ -502,8 +519,8 @@ TEST(ValidateTopology, InteriorVertexWithTwoEdges) {
   fl.faces = {{{VertexId(0), VertexId(1), VertexId(6), VertexId(4), VertexId(3)}, {0, 1, 3, 4}},
               {{VertexId(1), VertexId(2), VertexId(5), VertexId(4), VertexId(6)}, {0, 1, 2, 3}}};
   auto iv = [](int a, int b, double v) { return FaceList::Interval{VertexId(a), VertexId(b), v}; };
-  fl.intervals = {iv(0, 1, 1), iv(1, 2, 1), iv(3, 4, 1), iv(4, 5, 1), iv(0, 3, 2),
-                  iv(2, 5, 2), iv(1, 6, 1), iv(6, 4, 1)};
+  fl.intervals = {iv(0, 1, 1), iv(1, 2, 1), iv(3, 4, 1), iv(4, 5, 1),
+                  iv(0, 3, 2), iv(2, 5, 2), iv(1, 6, 1), iv(6, 4, 1)};
   const TSpline ts = tspline_from_face_list(fl);
   ASSERT_FALSE(ts.mesh().is_boundary(VertexId(6)));
   ASSERT_EQ(ts.mesh().valence(VertexId(6)), 2);
@@ -518,7 +535,8 @@ TEST(ValidateTopology, BuildersRejectWhatCannotBeATSpline) {
   FaceList fl;
   fl.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   fl.faces.push_back({{VertexId(0), VertexId(1), VertexId(2), VertexId(3)}, {}});
-  fl.intervals = {{VertexId(0), VertexId(1), 1}, {VertexId(1), VertexId(2), 1}, {VertexId(2), VertexId(3), 1}};
+  fl.intervals = {
+      {VertexId(0), VertexId(1), 1}, {VertexId(1), VertexId(2), 1}, {VertexId(2), VertexId(3), 1}};
   try {
     tspline_from_face_list(fl);
     ADD_FAILURE() << "no InvalidInput for an edge without a knot interval";
@@ -588,8 +606,7 @@ TEST(ValidateStarRegion, EachBrokenPreconditionIsExplained) {
       6, true, 6, 7, [](int k, int i, double d) { return k == 4 && i == 1 ? 0.0 : d; });
   EXPECT_NE(star_error(crease.ts).find("zero knot interval"), std::string::npos);
   // Rings too near the boundary: two faces to a sector side.
-  EXPECT_NE(star_error(testing::make_star_net(3, false, 2).ts).find("boundary"),
-            std::string::npos);
+  EXPECT_NE(star_error(testing::make_star_net(3, false, 2).ts).find("boundary"), std::string::npos);
 }
 
 // Equal to the knot tolerance is equal, as for knot lines: intervals that are differences of knot
@@ -624,7 +641,8 @@ TEST(ValidateReport, RequireValidListsTheErrorsOnly) {
     EXPECT_EQ(msg.rfind("hull surface 2", 0), 0u) << msg;
     EXPECT_NE(msg.find(to_string(ViolationKind::kFaceSum)), std::string::npos) << msg;
     EXPECT_NE(msg.find(errors[0].message), std::string::npos) << msg;
-    EXPECT_EQ(msg.find(warnings[0].message), std::string::npos) << "warnings are not errors: " << msg;
+    EXPECT_EQ(msg.find(warnings[0].message), std::string::npos)
+        << "warnings are not errors: " << msg;
   }
   // Warnings alone are valid.
   EXPECT_TRUE(is_valid(warnings));
@@ -685,9 +703,13 @@ TEST(ValidatePhantoms, DifferingEndConditionsAlongAStraightBoundaryAreAnError) {
   fl.phantoms.push_back({vid(0, 2), vid(0, 3), {0.25, 0.5}});
   fl.phantoms.push_back({vid(0, 3), vid(0, 4), {0.25, 0.5}});
   const auto v = validate(tspline_from_face_list(fl));
-  EXPECT_EQ(std::count_if(v.begin(), v.end(), [](const Violation& x) { return x.message.find("phantom") != std::string::npos; }), 1);
+  EXPECT_EQ(std::count_if(
+                v.begin(), v.end(),
+                [](const Violation& x) { return x.message.find("phantom") != std::string::npos; }),
+            1);
   const auto it = std::find_if(v.begin(), v.end(), [](const Violation& x) {
-    return x.kind == ViolationKind::kParameterization && x.message.find("phantom") != std::string::npos;
+    return x.kind == ViolationKind::kParameterization &&
+           x.message.find("phantom") != std::string::npos;
   });
   ASSERT_NE(it, v.end());
   ASSERT_EQ(it->vertices.size(), 1u);

@@ -11,12 +11,11 @@
 #include <TColStd_Array1OfReal.hxx>
 #include <TColStd_Array2OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
-#include <gp_Pnt.hxx>
-#include <gp_Vec.hxx>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <gp_Pnt.hxx>
+#include <gp_Vec.hxx>
 #include <memory>
 #include <random>
 #include <string>
@@ -57,7 +56,9 @@ struct NetCase {
   unsigned seed = 1;
 };
 
-std::ostream& operator<<(std::ostream& os, const NetCase& c) { return os << c.name; }
+std::ostream& operator<<(std::ostream& os, const NetCase& c) {
+  return os << c.name;
+}
 
 // Spans for n control points; repeated knots are made by zero spans, so the count stays n + 4.
 std::vector<double> spans_for(int n, bool clamped, bool uniform, int repeat_at, int mult,
@@ -80,10 +81,12 @@ TensorGrid make_grid(const NetCase& c) {
   TensorGrid g;
   g.nu = c.nu;
   g.nv = c.nv;
-  g.u_knots = knot_vector(spans_for(c.nu, c.clamped, c.uniform, c.u_repeat_at, c.u_repeat_mult, rng),
-                          c.uniform ? 0.0 : -0.7, c.clamped);
-  g.v_knots = knot_vector(spans_for(c.nv, c.clamped, c.uniform, c.v_repeat_at, c.v_repeat_mult, rng),
-                          c.uniform ? 0.0 : 2.3, c.clamped);
+  g.u_knots =
+      knot_vector(spans_for(c.nu, c.clamped, c.uniform, c.u_repeat_at, c.u_repeat_mult, rng),
+                  c.uniform ? 0.0 : -0.7, c.clamped);
+  g.v_knots =
+      knot_vector(spans_for(c.nv, c.clamped, c.uniform, c.v_repeat_at, c.v_repeat_mult, rng),
+                  c.uniform ? 0.0 : 2.3, c.clamped);
   // A wavy sheet away from the origin, so that "relative to model size" is not "relative to 1".
   for (int j = 0; j < c.nv; ++j)
     for (int i = 0; i < c.nu; ++i)
@@ -122,7 +125,8 @@ Handle(Geom_BSplineSurface) to_occt(const TensorGrid& g) {
     for (int i = 0; i < g.nu; ++i) {
       const Point3& p = g.points[static_cast<std::size_t>(i + g.nu * j)];
       poles.SetValue(i + 1, j + 1, gp_Pnt(p.x, p.y, p.z));
-      weights.SetValue(i + 1, j + 1, g.weights.empty() ? 1.0 : g.weights[static_cast<std::size_t>(i + g.nu * j)]);
+      weights.SetValue(i + 1, j + 1,
+                       g.weights.empty() ? 1.0 : g.weights[static_cast<std::size_t>(i + g.nu * j)]);
     }
   TColStd_Array1OfReal *uk = nullptr, *vk = nullptr;
   TColStd_Array1OfInteger *um = nullptr, *vm = nullptr;
@@ -148,8 +152,12 @@ std::string fmt_e(double x) {
   return buf;
 }
 
-Vec3 vec(const gp_Vec& v) { return {v.X(), v.Y(), v.Z()}; }
-Vec3 vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
+Vec3 vec(const gp_Vec& v) {
+  return {v.X(), v.Y(), v.Z()};
+}
+Vec3 vec(const gp_Pnt& p) {
+  return {p.X(), p.Y(), p.Z()};
+}
 
 // The NURBS domain [u_3, u_n] x [v_3, v_m] (0-based): where all four cubic pieces are present.
 ParamBox nurbs_domain(const TensorGrid& g) {
@@ -161,7 +169,8 @@ std::vector<Param> random_params(const ParamBox& d, int n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Param> out;
-  for (int i = 0; i < n; ++i) out.push_back({d.s0 + d.width() * u(rng), d.t0 + d.height() * u(rng)});
+  for (int i = 0; i < n; ++i)
+    out.push_back({d.s0 + d.width() * u(rng), d.t0 + d.height() * u(rng)});
   return out;
 }
 
@@ -191,7 +200,9 @@ bool has_side(double x, Approach a, double lo, double hi) {
   return !(a == Approach::kFromBelow && x == lo) && !(a == Approach::kFromAbove && x == hi);
 }
 
-bool has_multiple_interior_knot(const NetCase& c) { return c.u_repeat_mult > 1 || c.v_repeat_mult > 1; }
+bool has_multiple_interior_knot(const NetCase& c) {
+  return c.u_repeat_mult > 1 || c.v_repeat_mult > 1;
+}
 
 // -- the comparison ----------------------------------------------------------------------------
 
@@ -292,7 +303,8 @@ TEST_P(OcctNurbs, PointOnKnotLinesAndDomainEdges) {
     for (Approach as : {Approach::kAuto, Approach::kFromBelow, Approach::kFromAbove})
       for (Approach at : {Approach::kAuto, Approach::kFromBelow, Approach::kFromAbove}) {
         // A one-sided limit from outside the domain does not exist (the evaluator throws there).
-        if (!has_side(params[i].s, as, b.s0, b.s1) || !has_side(params[i].t, at, b.t0, b.t1)) continue;
+        if (!has_side(params[i].s, as, b.s0, b.s1) || !has_side(params[i].t, at, b.t0, b.t1))
+          continue;
         const SurfaceDerivatives d = ev_->derivatives(params[i], {as, at});
         EXPECT_LE(norm(d.p.as_vec() - r[0]), 1e-12 * size_);
         if (!c2) continue;

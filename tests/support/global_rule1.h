@@ -1,7 +1,8 @@
 #pragma once
 // The Rule-1 walk over the global (s, t) chart: the implementation of rule1.cpp before knot vectors
 // were derived in face-local frames. Kept, unchanged but for its name, as the reference the local
-// frames are tested against on every chart-having mesh (tests/knots/face_frames_test.cpp, tests/io/frames_corpus_test.cpp).
+// frames are tested against on every chart-having mesh (tests/knots/face_frames_test.cpp,
+// tests/io/frames_corpus_test.cpp).
 
 #include <array>
 #include <string>
@@ -171,7 +172,7 @@ class GlobalRayCaster {
 
 /// Rule-1 knot vectors of every vertex by the global walk.
 inline BigVector<LocalKnots> global_rule1_knots(const TMesh& mesh, const KnotData& knots,
-                                                  const Parameterization& p) {
+                                                const Parameterization& p) {
   BigVector<LocalKnots> out(mesh.n_vertices());
   GlobalRayCaster rc(mesh, knots, p);
   for (std::size_t i = 0; i < mesh.n_vertices(); ++i) {

@@ -12,19 +12,20 @@
 namespace loftsman::testing {
 
 struct RandomTMeshOptions {
-  int ni = 8, nj = 7;              ///< index lines per direction (incl. the clamped doubles)
-  int removals = 4;                ///< line pieces to try removing
-  bool zero_intervals = false;     ///< allow interior zero intervals
-  bool weights = false;            ///< random weights in [0.5, 2]
-  double jitter = 0.3;             ///< random displacement of the control points
-  bool jitter_xy = true;           ///< displace x and y too (else z only: the net cannot fold)
+  int ni = 8, nj = 7;           ///< index lines per direction (incl. the clamped doubles)
+  int removals = 4;             ///< line pieces to try removing
+  bool zero_intervals = false;  ///< allow interior zero intervals
+  bool weights = false;         ///< random weights in [0.5, 2]
+  double jitter = 0.3;          ///< random displacement of the control points
+  bool jitter_xy = true;        ///< displace x and y too (else z only: the net cannot fold)
 };
 
 inline std::vector<double> random_knots(std::mt19937& rng, int n, bool zeros) {
   std::uniform_real_distribution<double> d(0.5, 2.0);
   std::uniform_int_distribution<int> z(0, 5);
   std::vector<double> k{0.0, 0.0};
-  for (int i = 2; i < n - 1; ++i) k.push_back(k.back() + ((zeros && i > 2 && i < n - 2 && z(rng) == 0) ? 0.0 : d(rng)));
+  for (int i = 2; i < n - 1; ++i)
+    k.push_back(k.back() + ((zeros && i > 2 && i < n - 2 && z(rng) == 0) ? 0.0 : d(rng)));
   k.push_back(k.back());
   return k;
 }
@@ -35,7 +36,8 @@ inline std::optional<TSpline> random_tmesh(std::mt19937& rng, const RandomTMeshO
     IndexLines L;
     L.s_knots = random_knots(rng, o.ni, o.zero_intervals);
     L.t_knots = random_knots(rng, o.nj, o.zero_intervals);
-    std::vector<std::vector<char>> sgap(o.ni, std::vector<char>(o.nj - 1, 0)), tgap(o.nj, std::vector<char>(o.ni - 1, 0));
+    std::vector<std::vector<char>> sgap(o.ni, std::vector<char>(o.nj - 1, 0)),
+        tgap(o.nj, std::vector<char>(o.ni - 1, 0));
     std::uniform_int_distribution<int> coin(0, 1);
     // Cut interior lines short: each removal takes a line from a random index to one end of the
     // domain, so the line ends in a T-junction (removing a piece between two crossings would
@@ -67,13 +69,15 @@ inline std::optional<TSpline> random_tmesh(std::mt19937& rng, const RandomTMeshO
       for (std::size_t v = 0; v < fl.points.size(); ++v) {
         const double x = 0.5 * ij[v][0], y = 0.5 * ij[v][1];
         const double dx = jit(rng), dy = jit(rng);
-        fl.points[v] = {x + (o.jitter_xy ? dx : 0.0), y + (o.jitter_xy ? dy : 0.0), jit(rng) + 0.2 * x * y};
+        fl.points[v] = {x + (o.jitter_xy ? dx : 0.0), y + (o.jitter_xy ? dy : 0.0),
+                        jit(rng) + 0.2 * x * y};
       }
       if (o.weights)
         for (std::size_t i = 0; i < fl.points.size(); ++i) fl.weights.push_back(w(rng));
       TSpline ts = tspline_from_face_list(fl);
       bool has_t = false;
-      for (std::size_t v = 0; v < ts.mesh().n_vertices(); ++v) has_t |= ts.mesh().is_t_junction(VertexId(v)) && !ts.mesh().is_boundary(VertexId(v));
+      for (std::size_t v = 0; v < ts.mesh().n_vertices(); ++v)
+        has_t |= ts.mesh().is_t_junction(VertexId(v)) && !ts.mesh().is_boundary(VertexId(v));
       if (has_t && is_valid(validate(ts))) return ts;
     } catch (const Error&) {
     }

@@ -3,6 +3,8 @@
 // hand with 2-D positions, so the counter-clockwise order of outgoing edges can be checked
 // against real angles.
 
+#include "loftsman/tmesh/tmesh.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,7 +16,6 @@
 #include <vector>
 
 #include "loftsman/core/errors.h"
-#include "loftsman/tmesh/tmesh.h"
 
 namespace loftsman {
 namespace {
@@ -46,7 +47,8 @@ Drawn grid2x2() {
     for (int i = 0; i < 3; ++i) d.pos.push_back({double(i), double(j)});
   auto id = [](int i, int j) { return i + 3 * j; };
   for (int j = 0; j < 2; ++j)
-    for (int i = 0; i < 2; ++i) d.faces.push_back(quad(id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)));
+    for (int i = 0; i < 2; ++i)
+      d.faces.push_back(quad(id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)));
   return d;
 }
 
@@ -82,7 +84,8 @@ Drawn fan(int n) {
   const double pi = std::numbers::pi;
   for (int k = 0; k < n; ++k) d.pos.push_back({std::cos(2 * pi * k / n), std::sin(2 * pi * k / n)});
   for (int k = 0; k < n; ++k)
-    d.pos.push_back({1.6 * std::cos(2 * pi * (k + 0.5) / n), 1.6 * std::sin(2 * pi * (k + 0.5) / n)});
+    d.pos.push_back(
+        {1.6 * std::cos(2 * pi * (k + 0.5) / n), 1.6 * std::sin(2 * pi * (k + 0.5) / n)});
   for (int k = 0; k < n; ++k) d.faces.push_back(quad(0, 1 + k, 1 + n + k, 1 + (k + 1) % n));
   return d;
 }
@@ -95,7 +98,8 @@ Drawn boundary_fan() {
   const double pi = std::numbers::pi;
   // spokes at angles 0, 45, 90, 135, 180 degrees scaled onto a half disc; corners in between
   for (int k = 0; k <= 4; ++k) d.pos.push_back({std::cos(pi * k / 4), std::sin(pi * k / 4)});
-  for (int k = 0; k < 4; ++k) d.pos.push_back({1.5 * std::cos(pi * (k + 0.5) / 4), 1.5 * std::sin(pi * (k + 0.5) / 4)});
+  for (int k = 0; k < 4; ++k)
+    d.pos.push_back({1.5 * std::cos(pi * (k + 0.5) / 4), 1.5 * std::sin(pi * (k + 0.5) / 4)});
   for (int k = 0; k < 4; ++k) d.faces.push_back(quad(0, 1 + k, 6 + k, 2 + k));
   return d;
 }
@@ -168,7 +172,9 @@ TEST(TMeshNavigation, EulerCharacteristicOfDiscs) {
   // Every drawn mesh is a topological disc: V - E + F = 1, one component.
   for (const Drawn& d : all_meshes()) {
     const TMesh m = d.mesh();
-    EXPECT_EQ(static_cast<long>(m.n_vertices()) - static_cast<long>(m.n_edges()) + static_cast<long>(m.n_faces()), 1);
+    EXPECT_EQ(static_cast<long>(m.n_vertices()) - static_cast<long>(m.n_edges()) +
+                  static_cast<long>(m.n_faces()),
+              1);
     EXPECT_EQ(m.n_components(), 1);
   }
   const TMesh g = grid2x2().mesh();
@@ -195,7 +201,8 @@ TEST(TMeshNavigation, OutgoingIsCounterClockwiseAndComplete) {
       }
       EXPECT_EQ(listed.size(), out.size());
       std::size_t leaving = 0;
-      for (std::size_t i = 0; i < m.n_halfedges(); ++i) leaving += m.from_vertex(HalfedgeId(i)) == v;
+      for (std::size_t i = 0; i < m.n_halfedges(); ++i)
+        leaving += m.from_vertex(HalfedgeId(i)) == v;
       EXPECT_EQ(leaving, out.size());
       // counter-clockwise: the angle steps between consecutive edges are positive and add up to
       // exactly one full turn (any other order winds more than once)
@@ -304,7 +311,8 @@ TEST(TMeshFaces, LoopMayStartAtATJunction) {
   d.faces[0] = loop({3, 6, 5, 0, 1}, {1, 2, 3, 4});
   const TMesh m = d.mesh();
   const FaceId f0(0);
-  EXPECT_EQ(m.corners(f0), (std::array<VertexId, 4>{VertexId(6), VertexId(5), VertexId(0), VertexId(1)}));
+  EXPECT_EQ(m.corners(f0),
+            (std::array<VertexId, 4>{VertexId(6), VertexId(5), VertexId(0), VertexId(1)}));
   EXPECT_EQ(m.from_vertex(m.halfedge(f0)), VertexId(6));
   const auto hs = m.face_halfedges(f0);
   ASSERT_EQ(hs.size(), 5u);
@@ -319,7 +327,7 @@ TEST(TMeshFaces, LoopMayStartAtATJunction) {
 
 TEST(TMeshFaces, QuarterTurnsOfGridAndLShape) {
   const TMesh g = grid2x2().mesh();
-  EXPECT_EQ(g.quarter_turns(VertexId(4)), 4);  // interior
+  EXPECT_EQ(g.quarter_turns(VertexId(4)), 4);                                  // interior
   for (int v : {1, 3, 5, 7}) EXPECT_EQ(g.quarter_turns(VertexId(v)), 2) << v;  // straight boundary
   for (int v : {0, 2, 6, 8}) EXPECT_EQ(g.quarter_turns(VertexId(v)), 1) << v;  // convex corner
   EXPECT_EQ(g.valence(VertexId(4)), 4);
@@ -423,7 +431,8 @@ TEST(TMeshTopologyErrors, BowTieVertex) {
   ASSERT_FALSE(msg.empty()) << "no TopologyError";
   EXPECT_NE(msg.find("vertex 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("non-manifold"), std::string::npos) << msg;
-  for (int v : {0, 1, 3, 4, 5, 6}) EXPECT_EQ(msg.find("vertex " + std::to_string(v) + " "), std::string::npos) << msg;
+  for (int v : {0, 1, 3, 4, 5, 6})
+    EXPECT_EQ(msg.find("vertex " + std::to_string(v) + " "), std::string::npos) << msg;
 }
 
 TEST(TMeshTopologyErrors, BowTieBetweenTwoClosedFans) {
@@ -448,15 +457,16 @@ TEST(TMeshTopologyErrors, BowTieBetweenTwoClosedFans) {
 TEST(TMeshTopologyErrors, ListsEveryBadFace) {
   const std::vector<FaceLoop> faces = {
       quad(0, 1, 2, 3),
-      loop({0, 1, 2}, {}),              // face 1: three vertices
-      quad(4, 5, 4, 6),                 // face 2: repeated vertex
-      loop({4, 5, 6, 7, 8}, {0, 1, 2}), // face 3: three corners
-      quad(5, 6, 7, 42),                // face 4: vertex out of range
-      loop({4, 5, 6, 7}, {2, 1, 0, 3}), // face 5: corners not increasing
+      loop({0, 1, 2}, {}),               // face 1: three vertices
+      quad(4, 5, 4, 6),                  // face 2: repeated vertex
+      loop({4, 5, 6, 7, 8}, {0, 1, 2}),  // face 3: three corners
+      quad(5, 6, 7, 42),                 // face 4: vertex out of range
+      loop({4, 5, 6, 7}, {2, 1, 0, 3}),  // face 5: corners not increasing
   };
   const std::string msg = topology_error(9, faces);
   ASSERT_FALSE(msg.empty()) << "no TopologyError";
-  for (int f : {1, 2, 3, 4, 5}) EXPECT_NE(msg.find("face " + std::to_string(f)), std::string::npos) << f << ": " << msg;
+  for (int f : {1, 2, 3, 4, 5})
+    EXPECT_NE(msg.find("face " + std::to_string(f)), std::string::npos) << f << ": " << msg;
   EXPECT_TRUE(mentions_number(msg, 42)) << msg;
   EXPECT_EQ(msg.find("face 0"), std::string::npos) << msg;
 }

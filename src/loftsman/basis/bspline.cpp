@@ -10,7 +10,8 @@ namespace loftsman {
 // [k_j, k_j+1) is sum of the recursion's surviving terms. We compute the local triangle of the
 // standard algorithm (The NURBS Book A2.2, "basis functions on one span") for a 5-knot vector by
 // padding: N_{i,0} is 1 on the chosen span only, then raise the degree, tracking derivatives by
-// the derivative recursion N'_{i,p} = p (N_{i,p-1}/(k_{i+p}-k_i) - N_{i+1,p-1}/(k_{i+p+1}-k_{i+1})).
+// the derivative recursion N'_{i,p} = p (N_{i,p-1}/(k_{i+p}-k_i) -
+// N_{i+1,p-1}/(k_{i+p+1}-k_{i+1})).
 Jet1 cubic_basis(const std::array<double, 5>& k, double x, Side side) {
   Jet1 out;
   if (!(k[0] < k[4])) return out;
@@ -20,10 +21,16 @@ Jet1 cubic_basis(const std::array<double, 5>& k, double x, Side side) {
   int j = -1;
   if (side == Side::kAbove) {
     for (int i = 0; i < 4; ++i)
-      if (k[i] <= x && x < k[i + 1]) { j = i; break; }
+      if (k[i] <= x && x < k[i + 1]) {
+        j = i;
+        break;
+      }
   } else {
     for (int i = 3; i >= 0; --i)
-      if (k[i] < x && x <= k[i + 1]) { j = i; break; }
+      if (k[i] < x && x <= k[i + 1]) {
+        j = i;
+        break;
+      }
   }
   if (j < 0) return out;
 
@@ -38,7 +45,8 @@ Jet1 cubic_basis(const std::array<double, 5>& k, double x, Side side) {
   out.f = n[3][0];
   // First derivative of N_{0,3} from degree-2 functions; second from degree-1 ones.
   auto dn = [&](int p, int i) {  // derivative of N_{i,p} from level p-1
-    return p * (ratio(n[p - 1][i], k[i + p] - k[i]) - ratio(n[p - 1][i + 1], k[i + p + 1] - k[i + 1]));
+    return p *
+           (ratio(n[p - 1][i], k[i + p] - k[i]) - ratio(n[p - 1][i + 1], k[i + p + 1] - k[i + 1]));
   };
   out.d1 = dn(3, 0);
   // N''_{0,3} = 3 (N'_{0,2}/(k3-k0) - N'_{1,2}/(k4-k1)).
@@ -49,7 +57,8 @@ Jet1 cubic_basis(const std::array<double, 5>& k, double x, Side side) {
 std::vector<double> refine_cubic(const std::array<double, 5>& k, std::span<const double> fine) {
   constexpr int p = 3;
   if (fine.size() < 5 || fine.front() != k[0] || fine.back() != k[4])
-    throw InvalidInput("refine_cubic: the fine knot vector must start and end with the function's end knots");
+    throw InvalidInput(
+        "refine_cubic: the fine knot vector must start and end with the function's end knots");
   std::vector<double> U(k.begin(), k.end()), c{1.0};
   // Insert, in increasing order, every knot of `fine` that U lacks (counting multiplicity).
   std::size_t ui = 0;
@@ -60,17 +69,20 @@ std::vector<double> refine_cubic(const std::array<double, 5>& k, std::span<const
       continue;
     }
     if (ui < U.size() && U[ui] < x)
-      throw InvalidInput("refine_cubic: the fine knot vector does not contain the function's knots");
+      throw InvalidInput(
+          "refine_cubic: the fine knot vector does not contain the function's knots");
     // Insert x before U[ui]: the span r has U[r] <= x < U[r+1], r = ui - 1.
     const int r = static_cast<int>(ui) - 1;
     std::vector<double> nc(c.size() + 1);
     auto old = [&](int i) { return (i >= 0 && i < static_cast<int>(c.size())) ? c[i] : 0.0; };
     for (int i = 0; i < static_cast<int>(nc.size()); ++i) {
-      if (i <= r - p) nc[i] = old(i);
+      if (i <= r - p)
+        nc[i] = old(i);
       else if (i <= r) {
         const double alpha = (x - U[i]) / (U[i + p] - U[i]);
         nc[i] = alpha * old(i) + (1.0 - alpha) * old(i - 1);
-      } else nc[i] = old(i - 1);
+      } else
+        nc[i] = old(i - 1);
     }
     c = std::move(nc);
     U.insert(U.begin() + ui, x);

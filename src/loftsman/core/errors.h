@@ -35,8 +35,8 @@ class InvalidModel : public InvalidInput {
 /// Where in a file something went wrong: path, and a line or a JSON pointer when known.
 struct FileLocation {
   std::string file;
-  int line = 0;               ///< 1-based; 0 when unknown
-  std::string json_pointer;   ///< RFC 6901, e.g. "/surfaces/0/vertices/3"; empty when unknown
+  int line = 0;              ///< 1-based; 0 when unknown
+  std::string json_pointer;  ///< RFC 6901, e.g. "/surfaces/0/vertices/3"; empty when unknown
   std::string to_string() const;
 };
 

@@ -17,7 +17,8 @@ namespace loftsman {
 template <class F>
 void parallel_for(std::size_t n, F&& f, std::size_t min_block = 4096) {
   const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t blocks = std::min(hw, std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_block)));
+  const std::size_t blocks =
+      std::min(hw, std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_block)));
   if (blocks <= 1) {
     f(std::size_t{0}, n);
     return;

@@ -65,7 +65,8 @@ FootPoint closest_point_from(const SurfaceEvaluator& ev, const Point3& q, Param 
 FootPoint closest_point(const BezierMesh& mesh, const SurfaceEvaluator& ev, const Point3& q,
                         int samples) {
   if (!mesh.has_chart())
-    throw InvalidInput("closest_point: the surface has no global (s, t) chart (it has star points)");
+    throw InvalidInput(
+        "closest_point: the surface has no global (s, t) chart (it has star points)");
   double best = std::numeric_limits<double>::infinity();
   Param start = {mesh.bounds().s0, mesh.bounds().t0};
   for (std::size_t e = 0; e < mesh.n_elements(); ++e) {

@@ -7,12 +7,15 @@
 
 namespace loftsman {
 namespace {
-Vec3 xyz(const HPoint& h) { return {h.x, h.y, h.z}; }
+Vec3 xyz(const HPoint& h) {
+  return {h.x, h.y, h.z};
+}
 }  // namespace
 
 SurfaceDerivatives rational_derivatives(const HomogeneousJet& h) {
   // S = A / W with A the xyz part and W the weight part; quotient rule up to second order.
-  const double W = h.d[0].w, Ws = h.d[1].w, Wt = h.d[2].w, Wss = h.d[3].w, Wst = h.d[4].w, Wtt = h.d[5].w;
+  const double W = h.d[0].w, Ws = h.d[1].w, Wt = h.d[2].w, Wss = h.d[3].w, Wst = h.d[4].w,
+               Wtt = h.d[5].w;
   const Vec3 S = xyz(h.d[0]) / W;
   const Vec3 Ss = (xyz(h.d[1]) - Ws * S) / W;
   const Vec3 St = (xyz(h.d[2]) - Wt * S) / W;

@@ -10,7 +10,8 @@
 
 namespace loftsman {
 
-/// A homogeneous point sum_A w_A P_A B_A and its derivatives (index order: value, s, t, ss, st, tt).
+/// A homogeneous point sum_A w_A P_A B_A and its derivatives (index order: value, s, t, ss, st,
+/// tt).
 struct HomogeneousJet {
   HPoint d[6];
 };
@@ -23,10 +24,10 @@ struct SurfaceDerivatives {
 struct SurfacePoint {
   Point3 p;
   Vec3 ds, dt, dss, dst, dtt;
-  Normal3 normal;        ///< (ds x dt) / |ds x dt|; zero where the tangents are parallel
+  Normal3 normal;         ///< (ds x dt) / |ds x dt|; zero where the tangents are parallel
   double k1 = 0, k2 = 0;  ///< principal curvatures, k1 >= k2, signed against `normal`
   double gaussian = 0, mean = 0;
-  bool regular = true;   ///< false where ds x dt vanishes (no normal, no curvature)
+  bool regular = true;  ///< false where ds x dt vanishes (no normal, no curvature)
 };
 
 /// Cartesian derivatives from homogeneous ones. \pre the denominator d[0].w != 0

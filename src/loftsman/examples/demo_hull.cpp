@@ -162,7 +162,8 @@ DemoSteps make_demo_steps() {
     const BigVector<LocalKnots>& k = ts.local_knots();
     for (VertexId v : fresh) {
       const LocalKnots& lk = k[v.idx()];
-      ts.set_point(v, hull_shape((lk.s[1] + lk.s[2] + lk.s[3]) / 3, (lk.t[1] + lk.t[2] + lk.t[3]) / 3));
+      ts.set_point(
+          v, hull_shape((lk.s[1] + lk.s[2] + lk.s[3]) / 3, (lk.t[1] + lk.t[2] + lk.t[3]) / 3));
     }
   }
   steps.refined = ts;
@@ -185,7 +186,8 @@ DemoSteps make_demo_steps() {
       if (len == 0) continue;
       const double sign = n.y > 0 ? 1.0 : -1.0;  // outward: away from the centre plane
       const double depth = kChineDepth * (1 - p.s / kChineEnd);
-      ts.set_point(h.on_surface, ts.point(h.on_surface) + Vec3{0, sign * n.y / len, sign * n.z / len} * depth);
+      ts.set_point(h.on_surface,
+                   ts.point(h.on_surface) + Vec3{0, sign * n.y / len, sign * n.z / len} * depth);
     }
   }
   steps.final_surface = ts;

@@ -38,9 +38,9 @@ struct LinesPlanOptions {
   /// waterplane's half breadth from its innermost |y|: B/8, B/4, 3B/8 for a monohull (B at the
   /// DWL), through the demihulls for a catamaran.
   std::vector<double> buttocks{};
-  bool bow_at_plus_x = true;         ///< the model's bow direction: +x (default) or -x forward
-  bool bow_right = true;             ///< drawing: bow to the right (traditional) or to the left
-  double scale = 0;  ///< N of 1:N; 0 picks the largest standard scale that fits the sheet
+  bool bow_at_plus_x = true;  ///< the model's bow direction: +x (default) or -x forward
+  bool bow_right = true;      ///< drawing: bow to the right (traditional) or to the left
+  double scale = 0;           ///< N of 1:N; 0 picks the largest standard scale that fits the sheet
   double sheet_width_mm = 420, sheet_height_mm = 297;   ///< ISO A3 landscape
   double metres_per_unit = 1;                           ///< model unit in metres
   std::string length_unit = "m";                        ///< unit of the title block's numbers

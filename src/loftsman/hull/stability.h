@@ -122,7 +122,7 @@ struct CriteriaOptions {
   /// m rad: a piece is halved until its halves agree to this, or to 1e-10 of the piece's area
   /// where that is larger (the rounding of GZ on a large hull).
   double area_tolerance = 1e-11;
-  bool to_port = false;           ///< heel to port (negative heel) instead of starboard
+  bool to_port = false;  ///< heel to port (negative heel) instead of starboard
 };
 
 struct StabilityAssessment {

@@ -16,7 +16,8 @@
 namespace loftsman {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "binary mesh writers assume a little-endian host");
+static_assert(std::endian::native == std::endian::little,
+              "binary mesh writers assume a little-endian host");
 
 template <class T>
 void put(std::string& out, T v) {
@@ -27,12 +28,14 @@ void put(std::string& out, T v) {
 
 std::string lower_ext(const std::filesystem::path& p) {
   std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e;
 }
 
 Vec3 facet_normal(const TriangleMesh& m, const std::array<std::uint32_t, 3>& t) {
-  const Vec3 n = cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+  const Vec3 n =
+      cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
   const double l = norm(n);
   return l > 0 ? n / l : Vec3();
 }
@@ -64,7 +67,8 @@ std::string stl(const std::vector<NamedMesh>& meshes, const std::string& units) 
   out += header;
   std::uint64_t n = 0;
   for (const NamedMesh& nm : meshes) n += nm.mesh.triangles.size();
-  if (n > std::numeric_limits<std::uint32_t>::max()) throw InvalidInput("too many triangles for STL (more than 2^32)");
+  if (n > std::numeric_limits<std::uint32_t>::max())
+    throw InvalidInput("too many triangles for STL (more than 2^32)");
   put<std::uint32_t>(out, static_cast<std::uint32_t>(n));
   for (const NamedMesh& nm : meshes)
     for (const auto& t : nm.mesh.triangles) {
@@ -86,10 +90,14 @@ std::string ply(const std::vector<NamedMesh>& meshes, const std::string& units) 
     curvature = curvature && nm.mesh.k1.size() == nm.mesh.positions.size();
   }
   std::ostringstream h;
-  h << "ply\nformat binary_little_endian 1.0\ncomment Loftsman T-spline tessellation\ncomment units " << units
-    << "\nelement vertex " << nv
-    << "\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\nproperty float nz\n";
-  if (curvature) h << "property float k1\nproperty float k2\nproperty float mean_curvature\nproperty float gaussian_curvature\n";
+  h << "ply\nformat binary_little_endian 1.0\ncomment Loftsman T-spline tessellation\ncomment "
+       "units "
+    << units << "\nelement vertex " << nv
+    << "\nproperty double x\nproperty double y\nproperty double z\nproperty float nx\nproperty "
+       "float ny\nproperty float nz\n";
+  if (curvature)
+    h << "property float k1\nproperty float k2\nproperty float mean_curvature\nproperty float "
+         "gaussian_curvature\n";
   h << "element face " << nf << "\nproperty list uchar uint vertex_indices\nend_header\n";
   std::string out = h.str();
   for (const NamedMesh& nm : meshes)
@@ -128,7 +136,8 @@ std::string glb(const std::vector<NamedMesh>& meshes, const std::string& units) 
   j["accessors"] = nlohmann::json::array();
   j["bufferViews"] = nlohmann::json::array();
   auto view = [&](std::size_t offset, std::size_t length, int target) {
-    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}, {"target", target}});
+    j["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}, {"target", target}});
     return j["bufferViews"].size() - 1;
   };
   for (const NamedMesh& nm : meshes) {
@@ -138,7 +147,8 @@ std::string glb(const std::vector<NamedMesh>& meshes, const std::string& units) 
     std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     const std::size_t pos_off = bin.size();
     for (const Point3& p : m.positions) {
-      const float v[3] = {static_cast<float>(p.x * scale), static_cast<float>(p.z * scale), static_cast<float>(-p.y * scale)};
+      const float v[3] = {static_cast<float>(p.x * scale), static_cast<float>(p.z * scale),
+                          static_cast<float>(-p.y * scale)};
       for (int k = 0; k < 3; ++k) {
         put<float>(bin, v[k]);
         lo[k] = std::min(lo[k], static_cast<double>(v[k]));
@@ -159,14 +169,26 @@ std::string glb(const std::vector<NamedMesh>& meshes, const std::string& units) 
       for (std::uint32_t v : t) put<std::uint32_t>(bin, v);
     const std::size_t idx_view = view(idx_off, bin.size() - idx_off, 34963);
     const std::size_t a0 = j["accessors"].size();
-    j["accessors"].push_back({{"bufferView", pos_view}, {"componentType", 5126}, {"count", m.positions.size()},
-                              {"type", "VEC3"}, {"min", lo}, {"max", hi}});
-    j["accessors"].push_back({{"bufferView", nrm_view}, {"componentType", 5126}, {"count", m.normals.size()}, {"type", "VEC3"}});
-    j["accessors"].push_back({{"bufferView", idx_view}, {"componentType", 5125}, {"count", 3 * m.triangles.size()}, {"type", "SCALAR"}});
-    j["meshes"].push_back({{"name", nm.name},
-                           {"primitives", nlohmann::json::array({{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}}},
-                                                                   {"indices", a0 + 2},
-                                                                   {"mode", 4}}})}});
+    j["accessors"].push_back({{"bufferView", pos_view},
+                              {"componentType", 5126},
+                              {"count", m.positions.size()},
+                              {"type", "VEC3"},
+                              {"min", lo},
+                              {"max", hi}});
+    j["accessors"].push_back({{"bufferView", nrm_view},
+                              {"componentType", 5126},
+                              {"count", m.normals.size()},
+                              {"type", "VEC3"}});
+    j["accessors"].push_back({{"bufferView", idx_view},
+                              {"componentType", 5125},
+                              {"count", 3 * m.triangles.size()},
+                              {"type", "SCALAR"}});
+    j["meshes"].push_back(
+        {{"name", nm.name},
+         {"primitives",
+          nlohmann::json::array({{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}}},
+                                  {"indices", a0 + 2},
+                                  {"mode", 4}}})}});
     j["nodes"].push_back({{"name", nm.name}, {"mesh", j["meshes"].size() - 1}});
     j["scenes"][0]["nodes"].push_back(j["nodes"].size() - 1);
   }
@@ -195,7 +217,8 @@ MeshFormat mesh_format_from_path(const std::filesystem::path& path) {
   if (e == ".stl") return MeshFormat::kStl;
   if (e == ".ply") return MeshFormat::kPly;
   if (e == ".glb") return MeshFormat::kGlb;
-  throw InvalidInput(path.string() + ": unknown mesh format '" + e + "'; use .obj, .stl, .ply or .glb");
+  throw InvalidInput(path.string() + ": unknown mesh format '" + e +
+                     "'; use .obj, .stl, .ply or .glb");
 }
 
 double metres_per_unit(const std::string& u) {
@@ -207,18 +230,27 @@ double metres_per_unit(const std::string& u) {
   throw InvalidInput("unknown length unit '" + u + "'; use m, mm, cm, ft or in");
 }
 
-void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units, const std::filesystem::path& path) {
+void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units,
+                const std::filesystem::path& path) {
   write_mesh(meshes, units, path, mesh_format_from_path(path));
 }
 
-void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units, const std::filesystem::path& path,
-                MeshFormat format) {
+void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units,
+                const std::filesystem::path& path, MeshFormat format) {
   std::string data;
   switch (format) {
-    case MeshFormat::kObj: data = obj(meshes, units); break;
-    case MeshFormat::kStl: data = stl(meshes, units); break;
-    case MeshFormat::kPly: data = ply(meshes, units); break;
-    case MeshFormat::kGlb: data = glb(meshes, units); break;
+    case MeshFormat::kObj:
+      data = obj(meshes, units);
+      break;
+    case MeshFormat::kStl:
+      data = stl(meshes, units);
+      break;
+    case MeshFormat::kPly:
+      data = ply(meshes, units);
+      break;
+    case MeshFormat::kGlb:
+      data = glb(meshes, units);
+      break;
   }
   write_file_atomic(path, data);
 }

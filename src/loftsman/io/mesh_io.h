@@ -29,8 +29,9 @@ double metres_per_unit(const std::string& units);
 
 /// \throw IoError on failure. `units` is the model's length unit (used by GLB, recorded by the
 /// others in their header or comments).
-void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units, const std::filesystem::path& path);
-void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units, const std::filesystem::path& path,
-                MeshFormat format);
+void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units,
+                const std::filesystem::path& path);
+void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units,
+                const std::filesystem::path& path, MeshFormat format);
 
 }  // namespace loftsman

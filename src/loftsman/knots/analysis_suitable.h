@@ -17,8 +17,8 @@ namespace loftsman {
 
 struct TJunctionExtension {
   VertexId t_junction;
-  bool along_s = true;  ///< the missing edge runs in +-s (a horizontal extension)
-  double across = 0;    ///< the extension's constant coordinate (t if along_s)
+  bool along_s = true;      ///< the missing edge runs in +-s (a horizontal extension)
+  double across = 0;        ///< the extension's constant coordinate (t if along_s)
   double from = 0, to = 0;  ///< its range in the other coordinate
 };
 

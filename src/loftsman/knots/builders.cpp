@@ -12,8 +12,9 @@ namespace {
 
 void check_knots(const std::vector<double>& k, std::size_t n, const char* name) {
   if (k.size() != n)
-    throw InvalidInput(std::string(name) + " has " + std::to_string(k.size()) + " knots; a cubic with " +
-                       std::to_string(n - 4) + " control points needs " + std::to_string(n));
+    throw InvalidInput(std::string(name) + " has " + std::to_string(k.size()) +
+                       " knots; a cubic with " + std::to_string(n - 4) + " control points needs " +
+                       std::to_string(n));
   for (std::size_t i = 1; i < k.size(); ++i)
     if (!(k[i] >= k[i - 1]))
       throw InvalidInput(std::string(name) + " decreases at position " + std::to_string(i) +
@@ -24,12 +25,13 @@ void check_knots(const std::vector<double>& k, std::size_t n, const char* name) 
 
 TSpline tspline_from_tensor_grid(const TensorGrid& g) {
   if (g.nu < 4 || g.nv < 4)
-    throw InvalidInput("a cubic NURBS needs at least 4 x 4 control points, got " + std::to_string(g.nu) +
-                       " x " + std::to_string(g.nv));
+    throw InvalidInput("a cubic NURBS needs at least 4 x 4 control points, got " +
+                       std::to_string(g.nu) + " x " + std::to_string(g.nv));
   const std::size_t n = static_cast<std::size_t>(g.nu) * static_cast<std::size_t>(g.nv);
   if (g.points.size() != n)
     throw InvalidInput("the control net has " + std::to_string(g.points.size()) + " points; " +
-                       std::to_string(g.nu) + " x " + std::to_string(g.nv) + " needs " + std::to_string(n));
+                       std::to_string(g.nu) + " x " + std::to_string(g.nv) + " needs " +
+                       std::to_string(n));
   if (!g.weights.empty() && g.weights.size() != n)
     throw InvalidInput("the control net has " + std::to_string(g.weights.size()) + " weights for " +
                        std::to_string(n) + " points");
@@ -43,11 +45,14 @@ TSpline tspline_from_tensor_grid(const TensorGrid& g) {
   const auto& U = g.u_knots;
   const auto& V = g.v_knots;
   for (int j = 0; j + 1 < g.nv; ++j)
-    for (int i = 0; i + 1 < g.nu; ++i) fl.faces.push_back({{id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)}, {}});
+    for (int i = 0; i + 1 < g.nu; ++i)
+      fl.faces.push_back({{id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)}, {}});
   for (int j = 0; j < g.nv; ++j)
-    for (int i = 0; i + 1 < g.nu; ++i) fl.intervals.push_back({id(i, j), id(i + 1, j), U[i + 3] - U[i + 2]});
+    for (int i = 0; i + 1 < g.nu; ++i)
+      fl.intervals.push_back({id(i, j), id(i + 1, j), U[i + 3] - U[i + 2]});
   for (int i = 0; i < g.nu; ++i)
-    for (int j = 0; j + 1 < g.nv; ++j) fl.intervals.push_back({id(i, j), id(i, j + 1), V[j + 3] - V[j + 2]});
+    for (int j = 0; j + 1 < g.nv; ++j)
+      fl.intervals.push_back({id(i, j), id(i, j + 1), V[j + 3] - V[j + 2]});
   // Phantom intervals carry the end knots beyond the first and last anchors (middle knots).
   const std::array<double, 2> u_lo{U[2] - U[1], U[1] - U[0]};
   const std::array<double, 2> u_hi{U[g.nu + 2] - U[g.nu + 1], U[g.nu + 3] - U[g.nu + 2]};
@@ -91,7 +96,8 @@ TSpline tspline_from_face_list(const FaceList& list) {
     EdgeId e = find(iv.a, iv.b, "knot interval", i);
     if (has[e.idx()])
       throw InvalidInput("the edge between vertices " + std::to_string(iv.a.idx()) + " and " +
-                         std::to_string(iv.b.idx()) + " has two knot intervals; give each edge one");
+                         std::to_string(iv.b.idx()) +
+                         " has two knot intervals; give each edge one");
     has[e.idx()] = 1;
     knots.intervals[e.idx()] = iv.value;
   }
@@ -99,7 +105,8 @@ TSpline tspline_from_face_list(const FaceList& list) {
   for (std::size_t e = 0; e < mesh.n_edges(); ++e)
     if (!has[e]) {
       HalfedgeId h = TMesh::halfedge(EdgeId(e), 0);
-      missing.push_back(std::to_string(mesh.from_vertex(h).idx()) + "-" + std::to_string(mesh.to_vertex(h).idx()));
+      missing.push_back(std::to_string(mesh.from_vertex(h).idx()) + "-" +
+                        std::to_string(mesh.to_vertex(h).idx()));
     }
   if (!missing.empty()) {
     std::ostringstream os;
@@ -112,8 +119,9 @@ TSpline tspline_from_face_list(const FaceList& list) {
     const auto& ph = list.phantoms[i];
     EdgeId e = find(ph.a, ph.b, "phantom interval", i);
     if (!mesh.is_boundary(e))
-      throw InvalidInput("phantom interval " + std::to_string(i) + " is on the interior edge between vertices " +
-                         std::to_string(ph.a.idx()) + " and " + std::to_string(ph.b.idx()) +
+      throw InvalidInput("phantom interval " + std::to_string(i) +
+                         " is on the interior edge between vertices " + std::to_string(ph.a.idx()) +
+                         " and " + std::to_string(ph.b.idx()) +
                          "; end conditions belong to boundary edges");
     knots.phantoms[e.idx()] = ph.value;
   }
@@ -131,23 +139,29 @@ IndexLines full_grid_lines(std::vector<double> s_knots, std::vector<double> t_kn
   return l;
 }
 
-FaceList face_list_from_index_lines(const IndexLines& lines, std::vector<std::array<int, 2>>* vertex_ij) {
-  const int ni = static_cast<int>(lines.s_knots.size()), nj = static_cast<int>(lines.t_knots.size());
+FaceList face_list_from_index_lines(const IndexLines& lines,
+                                    std::vector<std::array<int, 2>>* vertex_ij) {
+  const int ni = static_cast<int>(lines.s_knots.size()),
+            nj = static_cast<int>(lines.t_knots.size());
   // Merge overlapping segments on each line.
-  auto merge = [](const std::vector<IndexLines::Segment>& segs, int n_lines, int n_other, const char* kind) {
+  auto merge = [](const std::vector<IndexLines::Segment>& segs, int n_lines, int n_other,
+                  const char* kind) {
     std::map<int, std::vector<std::pair<int, int>>> by_line;
     for (const auto& s : segs) {
       if (s.line < 0 || s.line >= n_lines || s.from < 0 || s.to >= n_other || s.from >= s.to)
-        throw InvalidInput(std::string(kind) + " segment on line " + std::to_string(s.line) + " from " +
-                           std::to_string(s.from) + " to " + std::to_string(s.to) + " is outside the index grid");
+        throw InvalidInput(std::string(kind) + " segment on line " + std::to_string(s.line) +
+                           " from " + std::to_string(s.from) + " to " + std::to_string(s.to) +
+                           " is outside the index grid");
       by_line[s.line].push_back({s.from, s.to});
     }
     for (auto& [line, v] : by_line) {
       std::sort(v.begin(), v.end());
       std::vector<std::pair<int, int>> m;
       for (auto iv : v) {
-        if (!m.empty() && iv.first <= m.back().second) m.back().second = std::max(m.back().second, iv.second);
-        else m.push_back(iv);
+        if (!m.empty() && iv.first <= m.back().second)
+          m.back().second = std::max(m.back().second, iv.second);
+        else
+          m.push_back(iv);
       }
       v = m;
     }
@@ -158,9 +172,15 @@ FaceList face_list_from_index_lines(const IndexLines& lines, std::vector<std::ar
 
   std::set<std::pair<int, int>> pts;  // (j, i)
   for (const auto& [i, segs] : sl)
-    for (auto [a, b] : segs) { pts.insert({a, i}); pts.insert({b, i}); }
+    for (auto [a, b] : segs) {
+      pts.insert({a, i});
+      pts.insert({b, i});
+    }
   for (const auto& [j, segs] : tl)
-    for (auto [a, b] : segs) { pts.insert({j, a}); pts.insert({j, b}); }
+    for (auto [a, b] : segs) {
+      pts.insert({j, a});
+      pts.insert({j, b});
+    }
   for (const auto& [i, ssegs] : sl)
     for (auto [a, b] : ssegs)
       for (const auto& [j, tsegs] : tl)
@@ -223,7 +243,10 @@ FaceList face_list_from_index_lines(const IndexLines& lines, std::vector<std::ar
         const int w = nb[v][d];
         int nd = -1;
         for (int turn : {1, 0, 3, 2})
-          if (nb[w][(d + turn) % 4] >= 0) { nd = (d + turn) % 4; break; }
+          if (nb[w][(d + turn) % 4] >= 0) {
+            nd = (d + turn) % 4;
+            break;
+          }
         v = w;
         d = nd;
       }
@@ -236,12 +259,14 @@ FaceList face_list_from_index_lines(const IndexLines& lines, std::vector<std::ar
       FaceLoop f;
       for (std::size_t k = 0; k < loop.size(); ++k) {
         f.loop.push_back(VertexId(loop[k]));
-        if (loop_dirs[k] != loop_dirs[(k + loop.size() - 1) % loop.size()]) f.corners.push_back(static_cast<int>(k));
+        if (loop_dirs[k] != loop_dirs[(k + loop.size() - 1) % loop.size()])
+          f.corners.push_back(static_cast<int>(k));
       }
       if (f.corners.size() != 4)
-        throw InvalidInput("the segments enclose a region with " + std::to_string(f.corners.size()) +
-                           " corners (at index (" + std::to_string(ij_of[loop[0]][0]) + ", " +
-                           std::to_string(ij_of[loop[0]][1]) + ")); every face must be a rectangle");
+        throw InvalidInput(
+            "the segments enclose a region with " + std::to_string(f.corners.size()) +
+            " corners (at index (" + std::to_string(ij_of[loop[0]][0]) + ", " +
+            std::to_string(ij_of[loop[0]][1]) + ")); every face must be a rectangle");
       // Start at the corner whose outgoing side runs in +s, so face sides follow (+s, +t, -s, -t).
       int start = 0;
       for (int c = 0; c < 4; ++c)
@@ -249,7 +274,8 @@ FaceList face_list_from_index_lines(const IndexLines& lines, std::vector<std::ar
       std::rotate(f.corners.begin(), f.corners.begin() + start, f.corners.end());
       const int shift = f.corners[0];
       std::rotate(f.loop.begin(), f.loop.begin() + shift, f.loop.end());
-      for (int& c : f.corners) c = (c - shift + static_cast<int>(loop.size())) % static_cast<int>(loop.size());
+      for (int& c : f.corners)
+        c = (c - shift + static_cast<int>(loop.size())) % static_cast<int>(loop.size());
       fl.faces.push_back(std::move(f));
     }
   fl.origin = {VertexId(0u), {fl.points.front().x, fl.points.front().y}};

@@ -14,9 +14,9 @@ namespace loftsman {
 struct TensorGrid {
   int nu = 0, nv = 0;
   std::vector<Point3> points;
-  std::vector<double> weights;   ///< empty: all 1
-  std::vector<double> u_knots;   ///< nu + 4 values, nondecreasing
-  std::vector<double> v_knots;   ///< nv + 4 values, nondecreasing
+  std::vector<double> weights;  ///< empty: all 1
+  std::vector<double> u_knots;  ///< nu + 4 values, nondecreasing
+  std::vector<double> v_knots;  ///< nv + 4 values, nondecreasing
 };
 
 /// The T-spline equal to the NURBS: vertex (i, j) sits at knot coordinates
@@ -37,7 +37,7 @@ struct FaceList {
     std::array<double, 2> value{0.0, 0.0};
   };
   std::vector<Point3> points;
-  std::vector<double> weights;      ///< empty: all 1
+  std::vector<double> weights;  ///< empty: all 1
   std::vector<FaceLoop> faces;
   std::vector<Interval> intervals;  ///< exactly one per edge (a, b unordered)
   std::vector<Phantom> phantoms;    ///< optional, on boundary edges; default clamped (0, 0)

@@ -25,7 +25,7 @@ struct KnotOrigin {
 };
 
 struct KnotData {
-  std::vector<double> intervals;               ///< per edge
+  std::vector<double> intervals;                ///< per edge
   std::vector<std::array<double, 2>> phantoms;  ///< per edge; read on boundary edges only
   KnotOrigin origin;
 

@@ -16,11 +16,12 @@
 /// and a second knot still needed past it continues by that edge's interval: a stand-in, since
 /// the star layer forms the surface on the star point's rings (star/star_region.h) and no
 /// function's piece outside them depends on a knot beyond the star point. A ray that starts at a
-/// star point, or meets one that is not a corner of the face it crosses, has no knots. A vertex on the ray counts as a hit when it has an edge perpendicular to the ray,
-/// which includes a T-junction stem ending exactly on the ray line. A ray crossing a face never
-/// leaves through one of its corners (that would be travelling along the face's side); zero knot
-/// intervals therefore give distinct, repeated knots. A ray that leaves the mesh continues with
-/// the phantom intervals of the boundary edge it leaves through (knot_data.h).
+/// star point, or meets one that is not a corner of the face it crosses, has no knots. A vertex on
+/// the ray counts as a hit when it has an edge perpendicular to the ray, which includes a
+/// T-junction stem ending exactly on the ray line. A ray crossing a face never leaves through one
+/// of its corners (that would be travelling along the face's side); zero knot intervals therefore
+/// give distinct, repeated knots. A ray that leaves the mesh continues with the phantom intervals
+/// of the boundary edge it leaves through (knot_data.h).
 
 #include <array>
 #include <vector>
@@ -82,18 +83,18 @@ RayReach cast_local_ray(const TMesh& mesh, const KnotData& knots, const FaceFram
 /// Rule-1 knot vectors of every vertex in face-local frames (undefined, with the star point
 /// named, where a ray meets a star point). \pre frames computed from mesh and knots, ok.
 BigVector<AnchorKnots> compute_anchor_knots(const TMesh& mesh, const KnotData& knots,
-                                              const FaceFrames& frames);
+                                            const FaceFrames& frames);
 
 /// The knot vectors in the global chart: the anchor's (s, t) plus its intervals turned from its
 /// face's frame into the chart's directions, each knot snapped to the chart's knot line it
 /// agrees with (to the knot tolerance), so that knot lines reached along different paths compare
 /// equal exactly. \throw InvalidModel if a vertex's knots are undefined (star point).
 BigVector<LocalKnots> chart_knots(const TMesh& mesh, const Parameterization& chart,
-                                    const BigVector<AnchorKnots>& anchors);
+                                  const BigVector<AnchorKnots>& anchors);
 
 /// Everything above in one call, for a mesh with a chart.
 BigVector<LocalKnots> compute_local_knots(const TMesh& mesh, const KnotData& knots,
-                                            const Parameterization& p);
+                                          const Parameterization& p);
 
 /// The first two hits of the ray from v in global direction d, as chart coordinates, nearest
 /// first (snapped as chart_knots). \pre the mesh has the chart p; frames are the mesh's

@@ -18,11 +18,13 @@ namespace {
 std::string num(double x) {
   return format_g(x, 12);
 }
-std::string vname(VertexId v) { return "vertex " + std::to_string(v.idx()); }
+std::string vname(VertexId v) {
+  return "vertex " + std::to_string(v.idx());
+}
 std::string ename(const TMesh& m, EdgeId e) {
   HalfedgeId h = TMesh::halfedge(e, 0);
-  return "edge " + std::to_string(e.idx()) + " (vertices " + std::to_string(m.from_vertex(h).idx()) +
-         "-" + std::to_string(m.to_vertex(h).idx()) + ")";
+  return "edge " + std::to_string(e.idx()) + " (vertices " +
+         std::to_string(m.from_vertex(h).idx()) + "-" + std::to_string(m.to_vertex(h).idx()) + ")";
 }
 
 // An edge of the evaluation domain's boundary: a side of a face in the domain (positive area, not
@@ -126,7 +128,8 @@ void check_open_boundary(const TMesh& m, const Parameterization& p,
 }  // namespace
 
 bool is_valid(const std::vector<Violation>& v) {
-  return std::none_of(v.begin(), v.end(), [](const Violation& x) { return x.severity == Severity::kError; });
+  return std::none_of(v.begin(), v.end(),
+                      [](const Violation& x) { return x.severity == Severity::kError; });
 }
 
 namespace {
@@ -298,23 +301,29 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
     const double d = k.intervals[e];
     const EdgeId id(e);
     if (!std::isfinite(d)) {
-      add(ViolationKind::kNonFiniteInterval, ename(m, id) + " has knot interval " + num(d) +
-          "; give it a finite value >= 0", {}, {id});
+      add(ViolationKind::kNonFiniteInterval,
+          ename(m, id) + " has knot interval " + num(d) + "; give it a finite value >= 0", {},
+          {id});
       intervals_ok = false;
     } else if (d < 0) {
-      add(ViolationKind::kNegativeInterval, ename(m, id) + " has negative knot interval " + num(d) +
-          "; knot intervals are lengths in parameter space and must be >= 0", {}, {id});
+      add(ViolationKind::kNegativeInterval,
+          ename(m, id) + " has negative knot interval " + num(d) +
+              "; knot intervals are lengths in parameter space and must be >= 0",
+          {}, {id});
       intervals_ok = false;
     } else if (d > 0 && d < tol::kKnotRelative * scale) {
-      add(ViolationKind::kTinyInterval, ename(m, id) + " has knot interval " + num(d) +
-          ", too small to tell from 0 next to intervals up to " + num(scale) +
-          "; use exactly 0 (a repeated knot) or a larger value", {}, {id});
+      add(ViolationKind::kTinyInterval,
+          ename(m, id) + " has knot interval " + num(d) +
+              ", too small to tell from 0 next to intervals up to " + num(scale) +
+              "; use exactly 0 (a repeated knot) or a larger value",
+          {}, {id});
       intervals_ok = false;
     }
     for (double p : k.phantoms[e])
       if (!std::isfinite(p) || p < 0) {
         add(std::isfinite(p) ? ViolationKind::kNegativeInterval : ViolationKind::kNonFiniteInterval,
-            ename(m, id) + " has end-condition (phantom) interval " + num(p) + "; it must be finite and >= 0",
+            ename(m, id) + " has end-condition (phantom) interval " + num(p) +
+                "; it must be finite and >= 0",
             {}, {id});
         intervals_ok = false;
       }
@@ -325,12 +334,14 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
     const VertexId v(i);
     const double w = ts.weights()[i];
     if (!std::isfinite(w) || w <= 0)
-      add(ViolationKind::kBadWeight, vname(v) + " has weight " + num(w) +
-          "; weights must be finite and > 0", {v});
+      add(ViolationKind::kBadWeight,
+          vname(v) + " has weight " + num(w) + "; weights must be finite and > 0", {v});
     const Point3 p = ts.points()[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      add(ViolationKind::kNonFiniteCoordinate, vname(v) + " has a non-finite coordinate (" + num(p.x) +
-          ", " + num(p.y) + ", " + num(p.z) + ")", {v});
+      add(ViolationKind::kNonFiniteCoordinate,
+          vname(v) + " has a non-finite coordinate (" + num(p.x) + ", " + num(p.y) + ", " +
+              num(p.z) + ")",
+          {v});
   }
 
   // Topology.
@@ -342,9 +353,11 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
       continue;
     }
     if (!m.is_boundary(v) && m.valence(v) < 3) {
-      add(ViolationKind::kValence, vname(v) + " is an interior vertex with only " +
-          std::to_string(m.valence(v)) + " edges; a T-mesh vertex needs at least 3 (merge the two "
-          "edges, or add the missing edge)", {v});
+      add(ViolationKind::kValence,
+          vname(v) + " is an interior vertex with only " + std::to_string(m.valence(v)) +
+              " edges; a T-mesh vertex needs at least 3 (merge the two "
+              "edges, or add the missing edge)",
+          {v});
     }
     if (m.is_star(v)) {
       has_star = true;
@@ -361,17 +374,22 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
   for (std::size_t fi = 0; fi < m.n_faces(); ++fi) {
     const FaceId f(fi);
     double sum[4] = {0, 0, 0, 0};
-    m.for_each_face_halfedge(f, [&](HalfedgeId h) { sum[m.side_of(h)] += k.interval(TMesh::edge(h)); });
+    m.for_each_face_halfedge(
+        f, [&](HalfedgeId h) { sum[m.side_of(h)] += k.interval(TMesh::edge(h)); });
     for (int a = 0; a < 2; ++a) {
       const double x = sum[a], y = sum[a + 2];
       if (!std::isfinite(x) || !std::isfinite(y)) continue;
       if (std::abs(x - y) > tol::kFaceSumRelative * std::max({std::abs(x), std::abs(y), scale})) {
         auto c = m.corners(f);
-        add(ViolationKind::kFaceSum, "face " + std::to_string(fi) + " (corners " +
-            std::to_string(c[0].idx()) + ", " + std::to_string(c[1].idx()) + ", " +
-            std::to_string(c[2].idx()) + ", " + std::to_string(c[3].idx()) + "): the knot intervals "
-            "of side " + std::to_string(a) + " sum to " + num(x) + " but the opposite side " +
-            std::to_string(a + 2) + " sums to " + num(y) + " (Rule 1: opposite sides must sum equal)",
+        add(ViolationKind::kFaceSum,
+            "face " + std::to_string(fi) + " (corners " + std::to_string(c[0].idx()) + ", " +
+                std::to_string(c[1].idx()) + ", " + std::to_string(c[2].idx()) + ", " +
+                std::to_string(c[3].idx()) +
+                "): the knot intervals "
+                "of side " +
+                std::to_string(a) + " sum to " + num(x) + " but the opposite side " +
+                std::to_string(a + 2) + " sums to " + num(y) +
+                " (Rule 1: opposite sides must sum equal)",
             {c[0], c[1], c[2], c[3]}, {}, {f});
         intervals_ok = false;
       }
@@ -407,10 +425,13 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
       for (VertexId u : tj[a])
         for (VertexId w : tj[a + 2])
           if (p.along(u, along) == p.along(w, along))
-            add(ViolationKind::kConnectionRule, "T-junctions " + std::to_string(u.idx()) + " and " +
-                std::to_string(w.idx()) + " face each other across face " + std::to_string(fi) +
-                " at the same knot value " + num(p.along(u, along)) + "; connect them with an edge "
-                "(Rule 2), otherwise their knot vectors are ambiguous", {u, w}, {}, {f});
+            add(ViolationKind::kConnectionRule,
+                "T-junctions " + std::to_string(u.idx()) + " and " + std::to_string(w.idx()) +
+                    " face each other across face " + std::to_string(fi) +
+                    " at the same knot value " + num(p.along(u, along)) +
+                    "; connect them with an edge "
+                    "(Rule 2), otherwise their knot vectors are ambiguous",
+                {u, w}, {}, {f});
     }
   }
 
@@ -423,10 +444,12 @@ std::vector<Violation> collect_violations(const TSpline& ts) {
     if (p.dir(out_h) != p.dir(in_h)) continue;
     const EdgeId a = TMesh::edge(in_h), b = TMesh::edge(out_h);
     if (k.phantom(a) != k.phantom(b))
-      add(ViolationKind::kParameterization, vname(v) + " lies on a straight boundary between " + ename(m, a) +
-          " and " + ename(m, b) + ", whose end-condition (phantom) intervals differ (" + num(k.phantom(a)[0]) +
-          ", " + num(k.phantom(a)[1]) + " vs " + num(k.phantom(b)[0]) + ", " + num(k.phantom(b)[1]) +
-          "); a Rule-1 ray leaving the mesh at that vertex would be ambiguous: give both the same values",
+      add(ViolationKind::kParameterization,
+          vname(v) + " lies on a straight boundary between " + ename(m, a) + " and " + ename(m, b) +
+              ", whose end-condition (phantom) intervals differ (" + num(k.phantom(a)[0]) + ", " +
+              num(k.phantom(a)[1]) + " vs " + num(k.phantom(b)[0]) + ", " + num(k.phantom(b)[1]) +
+              "); a Rule-1 ray leaving the mesh at that vertex would be ambiguous: give both the "
+              "same values",
           {v}, {a, b});
   }
 
@@ -476,8 +499,8 @@ void require_evaluable(const TSpline& ts) {
   const TMesh& m = ts.mesh();
   for (std::size_t i = 0; i < m.n_vertices(); ++i)
     if (m.is_star(VertexId(i)))
-      throw InvalidModel("the surface has a star point at vertex " + std::to_string(i) + " (valence " +
-                         std::to_string(m.valence(VertexId(i))) +
+      throw InvalidModel("the surface has a star point at vertex " + std::to_string(i) +
+                         " (valence " + std::to_string(m.valence(VertexId(i))) +
                          "); evaluation at star points is not supported yet");
   require_valid(ts);
 }

@@ -409,7 +409,6 @@ Outcome attempt(const TSpline& a0, DomainSide sa, const TSpline& b0, DomainSide 
 
 }  // namespace
 
-
 std::string check_merge(const TSpline& a, DomainSide sa, const TSpline& b, DomainSide sb,
                         const MergeOptions& options) {
   return attempt(a, sa, b, sb, options, false).reason;

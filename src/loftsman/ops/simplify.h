@@ -55,7 +55,7 @@ struct SimplifyOptions {
   /// outer rows then hold it exactly. A side two targets share (a seam) is thus the same curve in
   /// both fits, and a side in a plane stays in it. Off, the boundary rows are fitted with the rest.
   bool keep_boundary = true;
-  int max_rounds = 200;           ///< of fit-and-refine
+  int max_rounds = 200;  ///< of fit-and-refine
   /// Each round splits the faces holding residuals above max(tolerance, split_fraction x the
   /// largest): 0 splits every face above the tolerance (fewest rounds), nearer 1 only the worst
   /// (fewer points).
@@ -71,10 +71,10 @@ struct SimplifyRound {
 };
 
 struct SimplifyReport {
-  std::size_t target_points = 0;           ///< control points of the (tensor-product) target
-  std::size_t control_points = 0;          ///< of the fit
-  double max_residual = 0;                 ///< max |(M X - P)_j| over the target's control points
-  double boundary_residual = 0;  ///< largest control-point residual of the held boundary curves
+  std::size_t target_points = 0;   ///< control points of the (tensor-product) target
+  std::size_t control_points = 0;  ///< of the fit
+  double max_residual = 0;         ///< max |(M X - P)_j| over the target's control points
+  double boundary_residual = 0;    ///< largest control-point residual of the held boundary curves
   bool residual_bounds_deviation = false;  ///< the target is polynomial: max_residual bounds it
   /// The surfaces compared at the same parameters on a 4 x 4 grid per target Bezier element and
   /// its edges (an upper bound of the distance between the two surfaces at those points).

@@ -84,8 +84,9 @@ TMesh TMesh::from_faces(std::size_t n_vertices, std::span<const FaceLoop> faces)
       hs[i] = get_edge(fl.loop[a], fl.loop[b]);
       if (m.he_face_[hs[i].idx()].is_valid()) {
         const FaceId other = m.he_face_[hs[i].idx()];
-        fail(where + " and face " + std::to_string(other.idx()) + " both use the edge from vertex " +
-             std::to_string(fl.loop[a].idx()) + " to " + std::to_string(fl.loop[b].idx()) +
+        fail(where + " and face " + std::to_string(other.idx()) +
+             " both use the edge from vertex " + std::to_string(fl.loop[a].idx()) + " to " +
+             std::to_string(fl.loop[b].idx()) +
              " in the same direction: the faces are not consistently oriented, or the edge is "
              "used by more than two faces");
         bad = true;
@@ -96,7 +97,8 @@ TMesh TMesh::from_faces(std::size_t n_vertices, std::span<const FaceLoop> faces)
     int side = -1;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t pos = (corners[0] + i) % n;
-      const bool is_corner = std::find(corners.begin(), corners.end(), static_cast<int>(pos)) != corners.end();
+      const bool is_corner =
+          std::find(corners.begin(), corners.end(), static_cast<int>(pos)) != corners.end();
       if (is_corner) ++side;
       const HalfedgeId h = hs[i];
       m.he_face_[h.idx()] = f;
