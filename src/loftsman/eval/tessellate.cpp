@@ -25,11 +25,12 @@ double second_difference_bound(const std::array<HPoint, 16>& q, bool along_u) {
 
 using LoopNode = ElementGrids::LoopNode;
 
-// The points of the grid nodes, evaluated once each.
+// The points of the grid nodes, evaluated once each. By value: the grids make nodes as cells are
+// walked, so the store grows, and a reference from an earlier call would dangle.
 class NodePoints {
  public:
   NodePoints(const SurfaceEvaluator& ev, ElementGrids& g) : ev_(ev), g_(g) {}
-  const Point3& operator()(int node) {
+  Point3 operator()(int node) {
     if (done_.size() <= static_cast<std::size_t>(node)) {
       done_.resize(g_.n_nodes(), 0);
       p_.resize(g_.n_nodes());
