@@ -20,12 +20,12 @@ namespace {
 
 using seam::coord;
 using seam::find_side;
+using seam::kWeightRelative;
 using seam::num;
 using seam::Side;
+using seam::weight_of;
 using seam::where;
 
-/// Weights of matching seam points must be proportional to this, relative.
-constexpr double kWeightRelative = 1e-9;
 /// Samples along each seam curve when comparing them.
 constexpr int kSamples = 128;
 
@@ -67,10 +67,6 @@ std::array<int, 2> side_ends(DomainSide s) {
       return {2, 3};
   }
   return {0, 0};
-}
-
-double weight_of(const TSpline& ts, VertexId v) {
-  return ts.weights().empty() ? 1.0 : ts.weight(v);
 }
 
 std::uint64_t key(std::size_t a, std::size_t b) {

@@ -24,19 +24,15 @@ namespace {
 using seam::axis_name;
 using seam::coord;
 using seam::find_side;
+using seam::kWeightRelative;
 using seam::num;
 using seam::Side;
+using seam::weight_of;
 using seam::where;
 
-/// Weights of the seam rows must agree to this, relative, after b's are scaled by the ratio.
-constexpr double kWeightRelative = 1e-9;
 std::uint64_t key(VertexId a, VertexId b) {
   const std::uint64_t lo = std::min(a.idx(), b.idx()), hi = std::max(a.idx(), b.idx());
   return (lo << 32) | hi;
-}
-
-double weight_of(const TSpline& ts, VertexId v) {
-  return ts.weights().empty() ? 1.0 : ts.weight(v);
 }
 
 struct Outcome {

@@ -27,6 +27,14 @@ inline const char* axis_name(int axis) {
   return axis == 0 ? "s" : "t";
 }
 
+/// Weights of matching seam points must be proportional to this, relative.
+inline constexpr double kWeightRelative = 1e-9;
+
+/// The weight of v (1 where the surface keeps none).
+inline double weight_of(const TSpline& ts, VertexId v) {
+  return ts.weights().empty() ? 1.0 : ts.weight(v);
+}
+
 /// x to 10 significant digits.
 std::string num(double x);
 /// "(x, y, z)" to 10 significant digits, -0 printed as 0.
