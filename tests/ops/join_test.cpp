@@ -195,6 +195,9 @@ TEST(JoinRefuses, WithAReason) {
                  {0, DomainSide::kSMin, 2, DomainSide::kTMin}})
                 .find("is in two joins"),
             std::string::npos);
+  // A part joined to itself.
+  EXPECT_NE(why({{0, DomainSide::kSMin, 0, DomainSide::kSMax}}).find("joins a part to itself"),
+            std::string::npos);
   // Sides that do not meet.
   const std::string gap = why(
       {{0, DomainSide::kSMax, 1, DomainSide::kTMin}, {1, DomainSide::kSMin, 2, DomainSide::kTMin}});

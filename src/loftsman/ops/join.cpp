@@ -130,7 +130,11 @@ Outcome attempt(const std::vector<TSpline>& parts0, const std::vector<SideJoin>&
     const SideJoin& J = joins[j];
     if (J.a >= n || J.b >= n)
       return refuse(join_name(j) + " names a part past the " + std::to_string(n) + " given");
-    if (J.a == J.b && J.side_a == J.side_b) return refuse(join_name(j) + " joins a side to itself");
+    if (J.a == J.b)
+      return refuse(join_name(j) +
+                    " joins a part to itself: the surface would wrap round (a tube), which a "
+                    "T-spline here cannot hold yet; split the part in two and join the halves "
+                    "along both seams");
     for (auto [p, s] : {std::pair{J.a, J.side_a}, std::pair{J.b, J.side_b}}) {
       int& slot = join_of[p][side_index(s)];
       if (slot >= 0)

@@ -46,7 +46,9 @@
 
 namespace loftsman {
 
-/// Side `side_a` of part `a` joined to side `side_b` of part `b` (a may equal b: a tube).
+/// Side `side_a` of part `a` joined to side `side_b` of part `b` (a part joined to itself, a
+/// tube, is refused: validate() holds surfaces without star points to one (s, t) chart, which a
+/// surface that wraps round has not).
 struct SideJoin {
   std::size_t a = 0;
   DomainSide side_a = DomainSide::kSMax;
