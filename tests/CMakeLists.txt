@@ -55,3 +55,12 @@ add_test(NAME schema.demo_and_fixtures
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/io/check_schema.py
           ${PROJECT_SOURCE_DIR}/docs/tspline.schema.json $<TARGET_FILE:loftsman>
           ${CMAKE_CURRENT_BINARY_DIR}/schema_check ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+
+# The README's quoted console outputs, run against this build (scripts/check_readme.py): they
+# fail here when the program's output drifts from them. Not under the sanitizers, whose build
+# prints the same and takes minutes over the README's demo, fits and lofts.
+if(NOT LOFTSMAN_SANITIZE)
+  add_test(NAME readme.console_outputs_match_the_build
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_readme.py ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:loftsman> ${PROJECT_SOURCE_DIR}/../shared)
+endif()
