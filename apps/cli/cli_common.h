@@ -46,9 +46,12 @@ std::vector<const NamedSurface*> select_surfaces(const Model& m, const std::stri
                                                  const std::string& file);
 
 /// Writes the surfaces to `out`: IGES/STEP by exact NURBS conversion, OBJ/STL/PLY/GLB by adaptive
-/// tessellation (default tolerance 0.1 % of the control net's size). Returns the report lines.
+/// tessellation (default tolerance 0.1 % of the control net's size; coincident vertices welded,
+/// degenerate triangles dropped; with `mirror`, a half model's meshes with their mirror images in
+/// y = 0). Returns the report lines.
 std::string export_surfaces(const Model& model, const std::vector<const NamedSurface*>& surfaces,
-                            const std::filesystem::path& out, std::optional<double> tolerance);
+                            const std::filesystem::path& out, std::optional<double> tolerance,
+                            bool mirror = false);
 
 /// read_model(path); IoError passes through (it names the file), any other library error is
 /// rethrown as CliError naming `path`.

@@ -44,6 +44,7 @@ struct ExportOptions {
   std::string output;
   std::string surface;              ///< empty: every surface
   std::optional<double> tolerance;  ///< chordal tolerance of mesh formats (model units)
+  bool mirror = false;              ///< a half model written with its mirror image
 };
 int run_export(const ExportOptions& o);
 

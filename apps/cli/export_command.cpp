@@ -43,8 +43,13 @@ double size_of(const std::vector<const NamedSurface*>& surfaces) {
 }  // namespace
 
 std::string export_surfaces(const Model& model, const std::vector<const NamedSurface*>& surfaces,
-                            const std::filesystem::path& out, std::optional<double> tolerance) {
+                            const std::filesystem::path& out, std::optional<double> tolerance,
+                            bool mirror) {
   std::ostringstream os;
+  if (mirror && model.symmetry != SymmetryPlane::kXZ)
+    throw CliError(out.string(),
+                   "--mirror writes a half model (symmetry xz) as the whole hull; "
+                   "this model is not a half model");
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
@@ -89,18 +94,25 @@ std::string export_surfaces(const Model& model, const std::vector<const NamedSur
   const double tol = tolerance ? *tolerance : 1e-3 * size_of(surfaces);
   if (!(tol > 0)) throw CliError(out.string(), "the tessellation tolerance must be positive");
   std::vector<NamedMesh> meshes;
-  std::size_t tris = 0, verts = 0;
+  std::size_t tris = 0, verts = 0, dropped = 0;
+  // Vertices closer than this are one point (a collapsed stem's), or on the centre plane.
+  const double weld = 1e-9 * size_of(surfaces);
   for (const NamedSurface* ns : surfaces) {
     const BezierMesh bm(ns->surface);
-    meshes.push_back({ns->name, tessellate(bm, {.chordal_tolerance = tol,
-                                                .curvature = format == MeshFormat::kPly})});
-    tris += meshes.back().mesh.triangles.size();
-    verts += meshes.back().mesh.positions.size();
+    TriangleMesh m =
+        tessellate(bm, {.chordal_tolerance = tol, .curvature = format == MeshFormat::kPly});
+    dropped += weld_and_drop_degenerate(m, weld);
+    if (mirror) m = mirrored_in_y(m, weld);
+    tris += m.triangles.size();
+    verts += m.positions.size();
+    meshes.push_back({ns->name, std::move(m)});
   }
   write_mesh(meshes, model.units, out, format);
   os << "wrote " << out.string() << ": " << tris << " triangles, " << verts
      << " vertices, chordal tolerance " << tol << " " << model.units
-     << (format == MeshFormat::kGlb ? " (glTF: metres, +Y up)" : "") << "\n";
+     << (format == MeshFormat::kGlb ? " (glTF: metres, +Y up)" : "")
+     << (mirror ? ", mirrored in y = 0 (the whole hull)" : "")
+     << (dropped ? ", " + std::to_string(dropped) + " degenerate triangle(s) dropped" : "") << "\n";
   return os.str();
 }
 
@@ -114,7 +126,16 @@ int run_export(const ExportOptions& o) {
                                   o.model + "'");
   }
   if (o.tolerance && !(*o.tolerance > 0)) throw CliError(o.model, "--tolerance must be positive");
-  std::cout << export_surfaces(model, surfaces, o.output, o.tolerance);
+  if (o.mirror) {
+    std::string ext = std::filesystem::path(o.output).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (ext != ".obj" && ext != ".stl" && ext != ".ply" && ext != ".glb")
+      throw CliError(o.output,
+                     "--mirror is for mesh exports (.obj, .stl, .ply, .glb); IGES, "
+                     "STEP and .tsm keep the half model as it is designed");
+  }
+  std::cout << export_surfaces(model, surfaces, o.output, o.tolerance, o.mirror);
   return 0;
 }
 

@@ -137,6 +137,9 @@ Command register_export(CLI::App& app) {
   c->add_option("--surface", o->surface, "export only this surface")->type_name("NAME");
   c->add_option("--tolerance", o->tolerance, "chordal tolerance of mesh formats, model units")
       ->type_name("T");
+  c->add_flag("--mirror", o->mirror,
+              "mesh formats: a half model (symmetry xz) written as the whole hull, its mirror "
+              "image in y = 0 added and the centre-plane vertices shared");
   c->footer(
       ".igs/.iges and .stp/.step: the exact NURBS conversion, sewn into a shell per surface, in "
       "the\n"

@@ -5,10 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -381,6 +384,78 @@ TEST_F(Cli, ExportWritesEveryFormat) {
   EXPECT_NE(cad.out.find("239 control points"), std::string::npos) << cad.out;
   EXPECT_NE(cad.out.find("1 sewn shell(s)"), std::string::npos) << cad.out;
   EXPECT_NE(cad.out.find("units m"), std::string::npos) << cad.out;
+}
+
+// Each surface's mesh as the OBJ writes it: vertices and 0-based triangles.
+struct ObjSurface {
+  std::vector<std::array<double, 3>> v;
+  std::vector<std::array<std::size_t, 3>> f;
+};
+std::map<std::string, ObjSurface> read_obj(const std::string& file) {
+  std::map<std::string, ObjSurface> out;
+  std::vector<std::array<double, 3>> all;
+  std::ifstream in(file);
+  std::string line, name;
+  while (std::getline(in, line)) {
+    std::istringstream is(line);
+    std::string tag;
+    is >> tag;
+    if (tag == "o") {
+      is >> name;
+    } else if (tag == "v") {
+      std::array<double, 3> p{};
+      is >> p[0] >> p[1] >> p[2];
+      all.push_back(p);
+    } else if (tag == "f") {
+      std::array<std::size_t, 3> t{};
+      for (std::size_t& k : t) {
+        std::string w;
+        is >> w;
+        k = std::stoul(w.substr(0, w.find('/'))) - 1;
+      }
+      out[name].f.push_back(t);
+    }
+  }
+  for (auto& [n, s] : out) s.v = all;
+  return out;
+}
+
+// The demo's half hull written whole with --mirror: twice the triangles, the centre-plane
+// vertices shared (no boundary edge left on y = 0), every edge in at most two triangles, and no
+// triangle of zero area (the collapsed stem's are dropped, with or without --mirror).
+TEST_F(Cli, ExportMirrorWritesTheWholeHullWithoutDegenerateTriangles) {
+  const std::string model = demo_file(), half = path("half.obj"), whole = path("whole.obj");
+  const Result h = run("export " + quote(model) + " --tolerance 0.002 -o " + quote(half));
+  const Result w = run("export " + quote(model) + " --tolerance 0.002 --mirror -o " + quote(whole));
+  ASSERT_EQ(h.code, 0) << h.err;
+  ASSERT_EQ(w.code, 0) << w.err;
+  EXPECT_NE(w.out.find("mirrored in y = 0"), std::string::npos) << w.out;
+  const auto hs = read_obj(half), ws = read_obj(whole);
+  for (const char* name : {"hull", "deck"}) {
+    ASSERT_TRUE(hs.count(name) && ws.count(name)) << name;
+    const ObjSurface &a = hs.at(name), &b = ws.at(name);
+    EXPECT_EQ(b.f.size(), 2 * a.f.size()) << name;
+    std::map<std::pair<std::size_t, std::size_t>, int> uses;
+    for (const auto& t : b.f) {
+      for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+      const auto &p = b.v[t[0]], &q = b.v[t[1]], &r = b.v[t[2]];
+      const std::array<double, 3> u{q[0] - p[0], q[1] - p[1], q[2] - p[2]},
+          v{r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+      const double area2 = std::hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                      u[0] * v[1] - u[1] * v[0]);
+      EXPECT_GT(area2, 0) << name;
+    }
+    std::size_t centre_boundary = 0;
+    for (const auto& [e, n] : uses) {
+      EXPECT_LE(n, 2) << name << ": a non-manifold edge";
+      if (n == 1 && std::abs(b.v[e.first][1]) < 1e-9 && std::abs(b.v[e.second][1]) < 1e-9)
+        ++centre_boundary;
+    }
+    EXPECT_EQ(centre_boundary, 0u) << name;
+  }
+  // Only mesh formats, and only half models.
+  expect_one_line_error(run("export " + quote(model) + " --mirror -o " + quote(path("x.step"))),
+                        path("x.step"));
 }
 
 TEST_F(Cli, ExportTessellationHonoursTheTolerance) {

@@ -255,4 +255,88 @@ void write_mesh(const std::vector<NamedMesh>& meshes, const std::string& units,
   write_file_atomic(path, data);
 }
 
+namespace {
+
+// Keeps the per-vertex arrays that are filled (one entry per position) in step with `keep`:
+// vertex v of the result is old vertex keep[v].
+void keep_vertices(TriangleMesh& m, const std::vector<std::uint32_t>& keep) {
+  const std::size_t n = m.positions.size();
+  auto pick = [&](auto& xs) {
+    if (xs.size() != n) return;
+    std::remove_reference_t<decltype(xs)> out;
+    out.reserve(keep.size());
+    for (std::uint32_t v : keep) out.push_back(xs[v]);
+    xs = std::move(out);
+  };
+  pick(m.normals);
+  pick(m.locations);
+  pick(m.params);
+  pick(m.k1);
+  pick(m.k2);
+  pick(m.positions);
+}
+
+}  // namespace
+
+std::size_t weld_and_drop_degenerate(TriangleMesh& m, double weld) {
+  const std::size_t n = m.positions.size();
+  // Vertices sorted by x, then each matched with the ones within `weld` after it.
+  std::vector<std::uint32_t> order(n), same(n);
+  for (std::uint32_t v = 0; v < n; ++v) order[v] = same[v] = v;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return m.positions[a].x < m.positions[b].x; });
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t a = order[i];
+    if (same[a] != a) continue;
+    for (std::size_t j = i + 1; j < n && m.positions[order[j]].x - m.positions[a].x <= weld; ++j)
+      if (same[order[j]] == order[j] && distance(m.positions[a], m.positions[order[j]]) <= weld)
+        same[order[j]] = a;
+  }
+  std::vector<std::uint32_t> keep, index(n, 0);
+  for (std::uint32_t v = 0; v < n; ++v)
+    if (same[v] == v) {
+      index[v] = static_cast<std::uint32_t>(keep.size());
+      keep.push_back(v);
+    }
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  std::size_t dropped = 0;
+  for (const auto& t : m.triangles) {
+    const std::array<std::uint32_t, 3> r{index[same[t[0]]], index[same[t[1]]], index[same[t[2]]]};
+    const Point3 &a = m.positions[keep[r[0]]], &b = m.positions[keep[r[1]]],
+                 &c = m.positions[keep[r[2]]];
+    if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2] || norm(cross(b - a, c - a)) == 0) {
+      ++dropped;
+      continue;
+    }
+    tris.push_back(r);
+  }
+  m.triangles = std::move(tris);
+  keep_vertices(m, keep);
+  return dropped;
+}
+
+TriangleMesh mirrored_in_y(const TriangleMesh& half, double weld) {
+  TriangleMesh out = half;
+  const std::size_t n = half.positions.size();
+  std::vector<std::uint32_t> image(n);
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const Point3& p = half.positions[v];
+    if (std::abs(p.y) <= weld) {
+      image[v] = v;  // on the centre plane: shared
+      continue;
+    }
+    image[v] = static_cast<std::uint32_t>(out.positions.size());
+    out.positions.push_back({p.x, -p.y, p.z});
+    if (half.normals.size() == n)
+      out.normals.push_back(Normal3(half.normals[v].x, -half.normals[v].y, half.normals[v].z));
+    if (half.locations.size() == n) out.locations.push_back(half.locations[v]);
+    if (half.params.size() == n) out.params.push_back(half.params[v]);
+    if (half.k1.size() == n) out.k1.push_back(half.k1[v]);
+    if (half.k2.size() == n) out.k2.push_back(half.k2[v]);
+  }
+  for (const auto& t : half.triangles)
+    out.triangles.push_back({image[t[0]], image[t[2]], image[t[1]]});
+  return out;
+}
+
 }  // namespace loftsman
