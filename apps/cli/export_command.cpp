@@ -53,6 +53,10 @@ std::string export_surfaces(const Model& model, const std::vector<const NamedSur
   std::string ext = out.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
+  if (mirror && (ext == ".tsm" || is_cad(out)))
+    throw CliError(out.string(),
+                   "--mirror is for mesh exports (.obj, .stl, .ply, .glb); IGES, "
+                   "STEP and .tsm keep the half model as it is designed");
   if (ext == ".tsm") {
     if (surfaces.size() != 1)
       throw CliError(out.string(), ".tsm holds one surface; the model has " +
@@ -126,15 +130,6 @@ int run_export(const ExportOptions& o) {
                                   o.model + "'");
   }
   if (o.tolerance && !(*o.tolerance > 0)) throw CliError(o.model, "--tolerance must be positive");
-  if (o.mirror) {
-    std::string ext = std::filesystem::path(o.output).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".obj" && ext != ".stl" && ext != ".ply" && ext != ".glb")
-      throw CliError(o.output,
-                     "--mirror is for mesh exports (.obj, .stl, .ply, .glb); IGES, "
-                     "STEP and .tsm keep the half model as it is designed");
-  }
   std::cout << export_surfaces(model, surfaces, o.output, o.tolerance, o.mirror);
   return 0;
 }

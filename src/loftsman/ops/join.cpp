@@ -22,6 +22,7 @@ using seam::coord;
 using seam::find_side;
 using seam::kWeightRelative;
 using seam::num;
+using seam::seam_param;
 using seam::Side;
 using seam::weight_of;
 using seam::where;
@@ -85,10 +86,6 @@ TSpline scaled(const TSpline& ts, double ks, double kt) {
   }
   k.origin.value = {k.origin.value.s * ks, k.origin.value.t * kt};
   return TSpline(ts.mesh(), std::move(k), ts.points(), ts.weights());
-}
-
-Param seam_param(const Side& S, double u) {
-  return S.f.along == 0 ? Param{u, S.x} : Param{S.x, u};
 }
 
 struct Outcome {
@@ -192,14 +189,9 @@ Outcome attempt(const std::vector<TSpline>& parts0, const std::vector<SideJoin>&
 
   // The model size and the gap allowed.
   {
-    Point3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-    for (const TSpline& ts : parts)
-      for (const Point3& q : ts.points())
-        for (std::size_t c = 0; c < 3; ++c) {
-          lo[c] = std::min(lo[c], q[c]);
-          hi[c] = std::max(hi[c], q[c]);
-        }
-    rep.model_size = distance(lo, hi);
+    std::vector<const TSpline*> nets;
+    for (const TSpline& ts : parts) nets.push_back(&ts);
+    rep.model_size = seam::net_diagonal(nets);
   }
   const double size = rep.model_size > 0 ? rep.model_size : 1.0;
   const double gap_limit = opt.gap_tolerance * size;

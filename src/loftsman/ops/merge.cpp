@@ -26,6 +26,7 @@ using seam::coord;
 using seam::find_side;
 using seam::kWeightRelative;
 using seam::num;
+using seam::seam_param;
 using seam::Side;
 using seam::weight_of;
 using seam::where;
@@ -95,21 +96,9 @@ Outcome attempt(const TSpline& a0, DomainSide sa, const TSpline& b0, DomainSide 
   // The seam curves must meet (checked on the curves before refinement), unless a corner of one
   // seam lies inside the other: the join would wrap that boundary around its corner, a point of
   // valence other than 4.
-  {
-    Point3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-    for (const TSpline* ts : {&a0, &b0})
-      for (const Point3& q : ts->points())
-        for (std::size_t c = 0; c < 3; ++c) {
-          lo[c] = std::min(lo[c], q[c]);
-          hi[c] = std::max(hi[c], q[c]);
-        }
-    rep.model_size = distance(lo, hi);
-  }
+  rep.model_size = seam::net_diagonal({&a0, &b0});
   const double size = rep.model_size > 0 ? rep.model_size : 1.0;
   const double gap_limit = opt.gap_tolerance * size;
-  auto seam_param = [](const Side& S, double u) {
-    return S.f.along == 0 ? Param{u, S.x} : Param{S.x, u};
-  };
   auto b_along = [&](double v) {  // a's along value -> b's
     return sigma > 0 ? B.lo + (v - A.lo) / k : B.lo + (A.hi - v) / k;
   };

@@ -44,6 +44,17 @@ std::string where(const Point3& p) {
   return os.str();
 }
 
+double net_diagonal(const std::vector<const TSpline*>& surfaces) {
+  Point3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const TSpline* ts : surfaces)
+    for (const Point3& q : ts->points())
+      for (std::size_t c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], q[c]);
+        hi[c] = std::max(hi[c], q[c]);
+      }
+  return distance(lo, hi);
+}
+
 std::string find_side(const TSpline& ts, DomainSide side, const std::string& name, Side& out) {
   const TMesh& m = ts.mesh();
   const std::string what = "surface " + name;

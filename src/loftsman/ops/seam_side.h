@@ -50,6 +50,15 @@ struct Side {
   std::vector<HalfedgeId> edges;  ///< the boundary halfedges on the seam
 };
 
+/// The seam's point of knot coordinate u along it.
+inline Param seam_param(const Side& S, double u) {
+  return S.f.along == 0 ? Param{u, S.x} : Param{S.x, u};
+}
+
+/// The diagonal of the bounding box of the surfaces' control nets: the model size seam gaps are
+/// measured against.
+double net_diagonal(const std::vector<const TSpline*>& surfaces);
+
 /// Checks that `side` of `ts` can be a seam and finds it; `name` names the surface in the
 /// reason ("surface " + name). Empty when it can.
 std::string find_side(const TSpline& ts, DomainSide side, const std::string& name, Side& out);
